@@ -6,13 +6,11 @@
  *   D*_ab = D(Ψ_a, W Ψ_b)
  */
 
-export interface TileRequest {
-  /** Rows i0 ≤ i < i1, columns j0 ≤ j < j1 (0-based frames). */
-  i0: number; i1: number; j0: number; j1: number;
-}
+import { tileShape, type TileRequest } from './tile';
+export type { TileRequest } from './tile';
 
 /**
- * Fills outD (and outDstar when given) row-major, (i1−i0) × (j1−j0).
+ * Fills outD (and outDstar when given) row-major, tileShape(t).rows × cols.
  * `psi` and `psiMirror` (= W Ψ) are N × J × 4; `weights` sum to 1.
  */
 export function distanceTileReference(
@@ -21,11 +19,12 @@ export function distanceTileReference(
 ): void {
   const J = weights.length;
   const S = J * 4;
-  const w = t.j1 - t.j0;
-  for (let i = t.i0; i < t.i1; i++) {
-    const a = i * S;
-    for (let j = t.j0; j < t.j1; j++) {
-      const b = j * S;
+  const step = t.step ?? 1;
+  const { rows, cols } = tileShape(t);
+  for (let r = 0; r < rows; r++) {
+    const a = (t.i0 + r * step) * S;
+    for (let c = 0; c < cols; c++) {
+      const b = (t.j0 + c * step) * S;
       let d = 0;
       let ds = 0;
       for (let k = 0; k < J; k++) {
@@ -38,7 +37,7 @@ export function distanceTileReference(
           ds += weights[k]! * (1 - Math.abs(dm));
         }
       }
-      const idx = (i - t.i0) * w + (j - t.j0);
+      const idx = r * cols + c;
       outD[idx] = d;
       if (outDstar) outDstar[idx] = ds;
     }
