@@ -43,6 +43,8 @@ export function decodeNpy(bytes: Uint8Array): { shape: number[]; data: Float32Ar
   const m = /'shape': \(([^)]*)\)/.exec(header);
   const shape = (m?.[1] ?? '').split(',').map((s) => s.trim()).filter(Boolean).map(Number);
   const start = 10 + headerLen;
-  const copy = bytes.slice(start);
-  return { shape, data: new Float32Array(copy.buffer, 0, copy.byteLength / 4) };
+  // Copy into a fresh, aligned buffer (a Node Buffer may be a view into a shared pool).
+  const copy = new Uint8Array(bytes.length - start);
+  copy.set(bytes.subarray(start));
+  return { shape, data: new Float32Array(copy.buffer) };
 }
