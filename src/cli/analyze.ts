@@ -65,7 +65,7 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
   log(`${basename(loaded.clip.name)}: ${N} frames used at ${state.fps} fps, ${state.joints.length} joints`);
 
   t = now();
-  const engine: DistanceEngine = await createDistanceEngine({ psi, psiMirror, twin: state.twin, weights: state.weights });
+  const engine: DistanceEngine = await createDistanceEngine({ psi, twin: state.twin, weights: state.weights });
   timings.kernel_init_ms = now() - t;
 
   // Overview: the full matrix when it is small enough, else every k-th frame.

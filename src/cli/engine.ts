@@ -1,8 +1,9 @@
 /**
- * The CLI's source of D and D* tiles: the WebAssembly kernel (the same .wasm the page runs).
+ * The CLI's source of D and D* tiles: the WebAssembly kernel (the same .wasm the page runs),
+ * warmed up once so long calls do not run on V8's baseline tier.
  */
 import type { TileRequest } from '../similarity/tile';
-import { distanceTileReference } from '../similarity/reference';
+import { loadSimilarityKernelNodeSync } from '../similarity/kernelNode';
 
 export interface DistanceEngine {
   name: string;
@@ -12,14 +13,16 @@ export interface DistanceEngine {
 
 export interface EngineState {
   psi: Float32Array;
-  psiMirror: Float32Array;
   twin: Int32Array;
   weights: Float64Array;
 }
 
 export async function createDistanceEngine(s: EngineState): Promise<DistanceEngine> {
+  const kernel = loadSimilarityKernelNodeSync();
+  kernel.setState({ psi: s.psi, twin: s.twin, weights: s.weights });
+  kernel.warmUp();
   return {
-    name: 'reference',
-    tile: (req, outD, outDstar) => distanceTileReference(s.psi, s.psiMirror, s.weights, req, outD, outDstar),
+    name: 'wasm-simd',
+    tile: (req, outD, outDstar) => kernel.tile(req, outD, outDstar),
   };
 }
