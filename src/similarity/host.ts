@@ -1,0 +1,115 @@
+/**
+ * The worker side of the similarity pool, independent of the worker API: the browser worker
+ * (workers/similarity.worker.ts) and Node's worker_threads (kernelNode.ts) both plug in a port
+ * and a way to get the compiled .wasm.
+ *
+ * A part is computed in chunks of rows; between chunks the host yields to the event loop so a
+ * 'cancel' (or a newer request queued behind) is seen within one chunk (~2 ms).
+ */
+import { chunkRowsFor, instantiateFromModule, type PreparedTile, type SimilarityKernel } from './kernel';
+import type { FromWorker, ToWorker } from './messages';
+
+export interface HostPort {
+  post(msg: FromWorker, transfer?: Transferable[]): void;
+  listen(handler: (msg: ToWorker) => void): void;
+}
+
+/** Compiles similarity.shared.wasm (shared = true) or similarity.wasm. */
+export type ModuleLoader = (shared: boolean) => Promise<WebAssembly.Module>;
+
+/** How often progress is reported, at most. */
+const PROGRESS_MS = 30;
+
+function defaultYield(): Promise<void> {
+  const g = globalThis as { setImmediate?: (f: () => void) => void };
+  if (typeof g.setImmediate === 'function') return new Promise((r) => g.setImmediate!(r));
+  // setTimeout(0) is clamped to 4 ms when nested; a message round trip is not.
+  return new Promise((r) => {
+    const ch = new MessageChannel();
+    ch.port1.onmessage = () => { ch.port1.close(); r(); };
+    ch.port2.postMessage(0);
+  });
+}
+
+export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvents: () => Promise<void> = defaultYield): void {
+  let kernel: SimilarityKernel | null = null;
+  const cancelled = new Set<number>();
+  // Everything but 'cancel' runs in arrival order, one at a time.
+  let queue: Promise<void> = Promise.resolve();
+  const enqueue = (id: number, f: () => Promise<void> | void) => {
+    queue = queue.then(f).catch((e: unknown) => {
+      port.post({ type: 'error', id, message: e instanceof Error ? e.message : String(e) });
+    });
+  };
+
+  const init = async (memory?: WebAssembly.Memory) => {
+    const module = await load(memory !== undefined);
+    kernel = instantiateFromModule(module, memory);
+    port.post({ type: 'ready', heapBase: kernel.heapBase, shared: kernel.shared });
+  };
+
+  const setState = (msg: Extract<ToWorker, { type: 'state' }>) => {
+    if (!kernel) throw new Error('similarity worker: state before init');
+    if (kernel.shared) {
+      if (msg.psiPtr === undefined) throw new Error('similarity worker: shared memory state without psiPtr');
+      kernel.attachState(msg.psiPtr, msg.nFrames, msg.twin, msg.weights);
+    } else {
+      if (!msg.psi) throw new Error('similarity worker: state without psi');
+      kernel.setState({ psi: msg.psi, twin: msg.twin, weights: msg.weights });
+    }
+  };
+
+  const tile = async (msg: Extract<ToWorker, { type: 'tile' }>) => {
+    const { id, r0, r1 } = msg;
+    // Ids only grow: a cancel for an older part can no longer matter.
+    for (const c of cancelled) if (c < id) cancelled.delete(c);
+    if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }
+    const k = kernel;
+    if (!k) throw new Error('similarity worker: tile before init');
+    let p: PreparedTile;
+    if (k.shared) {
+      if (!msg.out) throw new Error('similarity worker: shared memory tile without output pointers');
+      p = k.prepare(msg.req, msg.out.scratch);
+    } else {
+      p = k.prepare(msg.req);
+    }
+    const cols = p.cols;
+    const n = r1 - r0;
+    const reuse = (msg.reuse ?? []).filter((b) => b.byteLength >= n * cols * 4);
+    const band = (): Float32Array => {
+      const b = reuse.pop();
+      return b ? new Float32Array(b, 0, n * cols) : new Float32Array(n * cols);
+    };
+    const D = k.shared ? null : band();
+    const Dstar = k.shared ? null : band();
+    const chunk = chunkRowsFor(cols);
+    let lastReport = performance.now();
+    for (let r = r0; r < r1; r += chunk) {
+      const e = Math.min(r1, r + chunk);
+      if (msg.out) k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
+      else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
+      if (e < r1) {
+        await yieldToEvents();
+        if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }
+        const now = performance.now();
+        if (now - lastReport >= PROGRESS_MS) {
+          lastReport = now;
+          port.post({ type: 'progress', id, rows: e - r0 });
+        }
+      }
+    }
+    cancelled.delete(id);
+    if (D && Dstar) port.post({ type: 'result', id, r0, r1, D, Dstar }, [D.buffer, Dstar.buffer]);
+    else port.post({ type: 'result', id, r0, r1 });
+  };
+
+  port.listen((msg) => {
+    switch (msg.type) {
+      case 'init': enqueue(-1, () => init(msg.memory)); break;
+      case 'state': enqueue(-1, () => setState(msg)); break;
+      case 'tile': enqueue(msg.id, () => tile(msg)); break;
+      case 'cancel': cancelled.add(msg.id); break;
+      default: port.post({ type: 'error', id: -1, message: `similarity worker: unknown message ${JSON.stringify((msg as { type?: unknown }).type)}` });
+    }
+  });
+}

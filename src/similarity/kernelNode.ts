@@ -1,0 +1,112 @@
+/**
+ * Node side of the similarity kernel (CLI, tests, bench): the same .wasm the browser loads,
+ * read from workers/wasm/build next to this module's source tree.
+ */
+import { existsSync, readFileSync } from 'node:fs';
+import { availableParallelism } from 'node:os';
+import { dirname, join } from 'node:path';
+import { createRequire } from 'node:module';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
+import { serveSimilarity } from './host';
+import { instantiateFromModule, type KernelState, type SimilarityKernel } from './kernel';
+import { SimilarityPool, type WorkerLike } from './pool';
+import { tileShape, type TileRequest } from './tile';
+
+const WASM_DIR = new URL('../../workers/wasm/build/', import.meta.url);
+
+const modules = new Map<string, WebAssembly.Module>();
+
+/** Compiles (once per process) workers/wasm/build/<name>.wasm. */
+export function similarityModuleNode(shared = false): WebAssembly.Module {
+  const name = shared ? 'similarity.shared.wasm' : 'similarity.wasm';
+  let m = modules.get(name);
+  if (!m) {
+    const path = fileURLToPath(new URL(name, WASM_DIR));
+    if (!existsSync(path)) throw new Error(`${path} is missing: run \`npm run build:wasm\` (it compiles workers/wasm/*.ts)`);
+    m = new WebAssembly.Module(readFileSync(path));
+    modules.set(name, m);
+  }
+  return m;
+}
+
+/** A fresh kernel instance with its own memory. */
+export async function loadSimilarityKernelNode(): Promise<SimilarityKernel> {
+  return loadSimilarityKernelNodeSync();
+}
+
+export function loadSimilarityKernelNodeSync(): SimilarityKernel {
+  return instantiateFromModule(similarityModuleNode(false));
+}
+
+let shared: SimilarityKernel | null = null;
+
+/**
+ * D and D* of a tile (default: all N × N pairs) for a body state, computed by the WASM kernel
+ * in row chunks. Returns row-major Float32Arrays of tileShape(tile).
+ */
+export function distanceMatrices(
+  state: Pick<KernelState, 'psi' | 'twin' | 'weights'>,
+  tile?: TileRequest,
+): { D: Float32Array; Dstar: Float32Array; rows: number; cols: number } {
+  const J = state.weights.length;
+  const n = state.psi.length / (J * 4);
+  const req = tile ?? { i0: 0, i1: n, j0: 0, j1: n };
+  const { rows, cols } = tileShape(req);
+  const k = (shared ??= loadSimilarityKernelNodeSync());
+  k.setState({ psi: state.psi, twin: state.twin, weights: state.weights });
+  const D = new Float32Array(rows * cols);
+  const Dstar = new Float32Array(rows * cols);
+  k.tile(req, D, Dstar);
+  return { D, Dstar, rows, cols };
+}
+
+/**
+ * A SimilarityPool on Node worker_threads, running the same host and .wasm as the browser
+ * workers (for the bench and tests). `shared` defaults to true: Node always has
+ * SharedArrayBuffer.
+ */
+export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number } = {}): Promise<SimilarityPool> {
+  const workers = opts.workers ?? Math.max(1, availableParallelism());
+  return SimilarityPool.create({
+    workers,
+    shared: opts.shared ?? true,
+    sharedWindowBytes: opts.sharedWindowBytes,
+    createWorker: () => nodeWorker(),
+  });
+}
+
+const HOST_ROLE = 'similarity-host';
+
+function nodeWorker(): WorkerLike {
+  // The worker runs this very module. Under tsx or vitest it is TypeScript, which a bare
+  // worker cannot load, so the worker first registers tsx's loader when it is there.
+  const self = import.meta.url;
+  let code = `import(${JSON.stringify(self)})`;
+  if (self.endsWith('.ts')) {
+    const tsxRoot = dirname(createRequire(self).resolve('tsx/package.json'));
+    const tsx = pathToFileURL(join(tsxRoot, 'dist', 'esm', 'api', 'index.mjs')).href;
+    code = `import(${JSON.stringify(tsx)}).then((api) => { api.register(); return import(${JSON.stringify(self)}); })`;
+  }
+  const w = new Worker(code, { eval: true, execArgv: [], workerData: { role: HOST_ROLE } });
+  return {
+    postMessage: (m, transfer) => w.postMessage(m, transfer as never),
+    addEventListener: (type, listener) => {
+      if (type === 'message') w.on('message', (data) => listener({ data }));
+      else if (type === 'error') w.on('error', (error) => listener({ error, message: error instanceof Error ? error.message : String(error) }));
+      else w.on('messageerror', (error) => listener({ error }));
+    },
+    terminate: () => { void w.terminate(); },
+  };
+}
+
+if (!isMainThread && (workerData as { role?: string } | null)?.role === HOST_ROLE && parentPort) {
+  const port = parentPort;
+  serveSimilarity(
+    {
+      post: (msg, transfer) => port.postMessage(msg, (transfer ?? []) as never),
+      listen: (handler) => port.on('message', handler),
+    },
+    async (shared) => similarityModuleNode(shared),
+  );
+}

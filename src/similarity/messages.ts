@@ -1,0 +1,43 @@
+/**
+ * Messages between the page (SimilarityPool) and the similarity workers. One module, used by
+ * both sides, so a change of shape is a type error on both. Each tile part is named by the
+ * job id; a worker handles its messages in order and one part at a time.
+ */
+import type { TileRequest } from './tile';
+
+/** Where a part writes in a shared memory (byte offsets). */
+export interface SharedOut {
+  /** D of the part's first row; rows follow at `cols` floats each. */
+  d: number;
+  /** D* likewise. */
+  s: number;
+  /** kernelScratchBytes(cols, nJoints) bytes that only this worker uses during the part. */
+  scratch: number;
+}
+
+export type ToWorker =
+  /** Load the kernel. `memory` (shared) selects similarity.shared.wasm. */
+  | { type: 'init'; memory?: WebAssembly.Memory }
+  /**
+   * The body state. Shared memory: Ψ (f32) is already at `psiPtr`. Otherwise `psi` is a copy
+   * for this worker.
+   */
+  | { type: 'state'; nFrames: number; twin: Int32Array; weights: Float64Array; psiPtr?: number; psi?: Float32Array }
+  /**
+   * Rows [r0, r1) of the tile `req` (row indices into tileShape(req).rows). Without a shared
+   * memory, `reuse` hands back the buffers of the worker's previous result (fresh memory is
+   * slow to fault in).
+   */
+  | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[] }
+  /** Stop part `id` at the next chunk boundary (answered by 'cancelled' or its 'result'). */
+  | { type: 'cancel'; id: number };
+
+export type FromWorker =
+  | { type: 'ready'; heapBase: number; shared: boolean }
+  /** Rows of the part finished so far. */
+  | { type: 'progress'; id: number; rows: number }
+  /** The part is done; without a shared memory its D and D* travel here (transferred). */
+  | { type: 'result'; id: number; r0: number; r1: number; D?: Float32Array; Dstar?: Float32Array }
+  | { type: 'cancelled'; id: number }
+  /** `id` -1: not tied to a part (init or state failed). */
+  | { type: 'error'; id: number; message: string };
