@@ -11,6 +11,8 @@ import { parseAmc } from '../src/mocap/amc';
 import { clipFromAmc } from '../src/mocap/clip';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../src/mocap/state';
 import { distanceTileReference } from '../src/similarity/reference';
+import { distanceMatrices } from '../src/similarity/kernelNode';
+import { synthesize, type SynthParams, type SynthResult } from '../src/mocap/synth';
 
 export interface TrialMatrices {
   state: BodyState;
@@ -38,8 +40,20 @@ export function loadTrialState(dataDir: string, trial: string): BodyState {
   return bodyState(clipFromAmc(sk, motion, trial));
 }
 
-/** Full n×n D and D* (row-major) of a body state. */
+/**
+ * Full n×n D and D* (row-major) of a body state: the WASM kernel when it is built, else the
+ * plain-TS reference (same numbers to 1e-6).
+ */
 export function fullMatrices(state: BodyState): { D: Float32Array; Dstar: Float32Array } {
+  try {
+    const { D, Dstar } = distanceMatrices(state);
+    return { D, Dstar };
+  } catch {
+    return referenceMatrices(state);
+  }
+}
+
+export function referenceMatrices(state: BodyState): { D: Float32Array; Dstar: Float32Array } {
   const n = state.nFrames;
   const mirror = mirrorState(state.psi, state.twin);
   const D = new Float32Array(n * n);
@@ -81,3 +95,14 @@ export const REAL_TRIALS = [
   '135_05', '135_07', '135_08', '135_09', '135_10', 'unverified-05_pirouette', 'unverified-backflip',
   'unverified-charleston1', 'unverified-zombie',
 ] as const;
+
+/** A synthesised gallery motion read through the real parser path, with its D and D*. */
+export function loadSynth(name: string, params: SynthParams = {}, step = 1): TrialMatrices & { synth: SynthResult } {
+  const synth = synthesize(name, params);
+  const sk = parseAsf(synth.asf, `${name}.asf`);
+  const motion = parseAmc(synth.amc, sk, `${name}.amc`);
+  let state = bodyState(clipFromAmc(sk, motion, name, synth.fps));
+  if (step > 1) state = selectFrames(state, 0, state.nFrames, step);
+  const { D, Dstar } = fullMatrices(state);
+  return { state, D, Dstar, n: state.nFrames, fps: state.fps, frameOffset: 1, step, synth };
+}

@@ -95,8 +95,7 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
 
   t = now();
   const graphPart = await analyzeClipGraph({
-    D, Dstar, n, fps: state.fps / ovStep, state, ovStep, fileFrames,
-    thetaHalf: args.thetaHalf, thetaSymmetric: args.thetaSymmetric,
+    D, Dstar, n, fps: state.fps / ovStep, state, ovStep, fileFrames, thetaSymmetric: args.thetaSymmetric,
   });
   timings.analysis_ms = now() - t;
 
@@ -108,8 +107,8 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
     const img = rasterTriangle(D, Dstar, n, beta, args.width);
     writeFileSync(args.png, encodePng(img.width, img.height, img.rgba));
   }
-  if (args.dot && graphPart) writeFileSync(args.dot, graphPart.dot);
-  if (args.graphml && graphPart) writeFileSync(args.graphml, graphPart.graphml);
+  if (args.dot) writeFileSync(args.dot, graphPart.dot);
+  if (args.graphml) writeFileSync(args.graphml, graphPart.graphml);
   timings.write_ms = now() - t;
 
   const report: Record<string, unknown> = {
@@ -132,7 +131,7 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
     overviewStep: ovStep,
     kernel: engine.name,
     timings,
-    ...(graphPart ? graphPart.json : {}),
+    ...graphPart.json,
   };
   if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
   engine.dispose?.();

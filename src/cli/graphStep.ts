@@ -1,21 +1,42 @@
 /**
  * Motion-graph part of the CLI report (issue 4): motifs, classification, graph, DOT, GraphML.
- * Returns null until the graph module is in place.
  */
 import type { BodyState } from '../mocap/state';
+import { analyzeMotion, toDot, toGraphML, type GraphThresholds } from '../graph';
 
 export interface GraphStepInput {
   D: Float32Array;
   Dstar: Float32Array;
+  /** Rows of D (the overview's frames). */
   n: number;
+  /** Frame rate of the overview's rows. */
   fps: number;
   state: BodyState;
+  /** Overview step over the used frames. */
   ovStep: number;
+  /** File frame number of every used frame. */
   fileFrames: number[];
-  thetaHalf?: number;
   thetaSymmetric?: number;
 }
 
-export async function analyzeClipGraph(_input: GraphStepInput): Promise<{ json: Record<string, unknown>; dot: string; graphml: string } | null> {
-  return null;
+export async function analyzeClipGraph(input: GraphStepInput): Promise<{ json: Record<string, unknown>; dot: string; graphml: string }> {
+  const { fileFrames, ovStep, state } = input;
+  // Rows of the overview are every ovStep-th used frame; used frames are evenly spaced in the file.
+  const frameStep = fileFrames.length > 1 ? (fileFrames[1]! - fileFrames[0]!) * ovStep : 1;
+  const pick = (a: Float64Array, width: number) => {
+    const o = new Float64Array(input.n * width);
+    for (let r = 0; r < input.n; r++) o.set(a.subarray(r * ovStep * width, r * ovStep * width + width), r * width);
+    return o;
+  };
+  const options: Partial<GraphThresholds> = input.thetaSymmetric !== undefined ? { thetaS: input.thetaSymmetric } : {};
+  const a = analyzeMotion({
+    D: input.D, Dstar: input.Dstar, n: input.n, fps: input.fps,
+    rootXZ: pick(state.rootXZ, 2), heading: pick(state.heading, 1),
+    frameOffset: fileFrames[0]!, frameStep,
+  }, options);
+  return {
+    json: { motifs: a.motifs, classification: a.classification, graph: a.graph },
+    dot: toDot(a.graph),
+    graphml: toGraphML(a.graph),
+  };
 }

@@ -54,7 +54,8 @@ describeData('analyze on real CMU trials', () => {
   it('writes JSON, PNG and NPY for 07_03 (walking)', async () => {
     const dir = tmp();
     const code = await main(['--asf', dataPath('cmu/asf/07.asf'), '--amc', dataPath('cmu/amc/07_03.amc'),
-      '--json', join(dir, 'o.json'), '--png', join(dir, 'o.png'), '--npy', join(dir, 'o'), '--width', '400', '--quiet']);
+      '--json', join(dir, 'o.json'), '--png', join(dir, 'o.png'), '--npy', join(dir, 'o'), '--width', '400',
+      '--dot', join(dir, 'o.dot'), '--graphml', join(dir, 'o.graphml'), '--quiet']);
     expect(code).toBe(0);
     const r = JSON.parse(readFileSync(join(dir, 'o.json'), 'utf8'));
     expect(r.framesUsed).toBe(415);
@@ -68,6 +69,20 @@ describeData('analyze on real CMU trials', () => {
     expect(r.symmetricFraction).toBeGreaterThanOrEqual(0);
     expect(r.symmetricFraction).toBeLessThan(0.2); // walking poses are asymmetric
     for (const k of ['parse_ms', 'state_ms', 'similarity_ms', 'write_ms']) expect(r.timings[k]).toBeGreaterThanOrEqual(0);
+
+    // motion graph (issue 4): walking is an anti-phase cycle with A and A* joined both ways
+    expect(r.classification.labels).toContain('anti-phase-cycle');
+    expect(r.classification.period_s).toBeGreaterThan(0.9);
+    expect(r.classification.period_s).toBeLessThan(1.3);
+    expect(r.classification.symmetricFraction).toBeCloseTo(r.symmetricFraction, 1);
+    const cycle = r.motifs.find((m: { label: string }) => m.label === 'anti-phase-cycle');
+    expect(cycle.from).toBeGreaterThanOrEqual(1);
+    expect(cycle.to).toBeLessThanOrEqual(415);
+    expect(r.graph.nodes.map((n: { name: string }) => n.name).sort()).toEqual(['A', 'A*']);
+    for (const node of r.graph.nodes) expect(Object.keys(node)).toEqual(expect.arrayContaining(['id', 'name', 'symmetric', 'mirrorOf', 'frames']));
+    for (const e of r.graph.edges) expect(Object.keys(e)).toEqual(expect.arrayContaining(['id', 'name', 'from', 'to', 'reversible', 'mirrorOf', 'symmetric', 'spans']));
+    expect(readFileSync(join(dir, 'o.dot'), 'utf8')).toMatch(/^digraph [\s\S]*"n0" -> "n1"/);
+    expect(readFileSync(join(dir, 'o.graphml'), 'utf8')).toMatch(/<graphml[\s\S]*<edge /);
 
     const png = readFileSync(join(dir, 'o.png'));
     expect(png.subarray(1, 4).toString()).toBe('PNG');
@@ -100,6 +115,18 @@ describeData('analyze on real CMU trials', () => {
     expect(r.thetaHalf).toBe(20);
     expect(r.thetaHalfAuto).toBe(false);
     expect(r.beta).toBeCloseTo(Math.LN2 / (1 - Math.cos((20 * Math.PI) / 360)), 9);
+    // motif frames are file frame numbers inside the range
+    for (const m of r.motifs) {
+      expect(m.from).toBeGreaterThanOrEqual(11);
+      expect(m.to).toBeLessThanOrEqual(410);
+    }
+  });
+  it('the calibration pose 135_08 is stillness', async () => {
+    const dir = tmp();
+    expect(await main(['--asf', dataPath('cmu/asf/135.asf'), '--amc', dataPath('cmu/amc/135_08.amc'), '--json', join(dir, 's.json'), '--quiet'])).toBe(0);
+    const r = JSON.parse(readFileSync(join(dir, 's.json'), 'utf8'));
+    expect(r.classification.labels).toEqual(['stillness']);
+    expect(r.thetaHalf).toBe(5); // auto θ½ clamped: a still clip must not turn noise into contrast
   });
 
   it('BVH: T-pose trimmed by default, not when --from is given', async () => {

@@ -1,0 +1,283 @@
+/**
+ * From the plot's readings to the motifs of chapter 3.2–3.4 as time spans, and the
+ * whole-clip classification.
+ *
+ * The Z/Z* motifs (cycles and palindromes, symmetric / asymmetric / anti-) are exclusive:
+ * each frame gets at most one, by precedence — a path that keeps reversing is palindromic
+ * even though it also repeats; a mirrored reversal (through a symmetric pose) makes it
+ * anti-palindromic. The plain-Z motifs (stillness, path repetition, path reversal, symmetric
+ * path, state repetitions) are listed wherever they occur and may overlap anything.
+ * Indices here are 0-based frame rows; the caller maps them to file frames.
+ */
+import type { MotifLabel, Ridge } from './types';
+import type { Matrices, TurningPoint } from './signals';
+
+export interface Span { label: MotifLabel; a: number; b: number; period?: number /* frames */ }
+
+const FAMILY: ReadonlySet<MotifLabel> = new Set<MotifLabel>([
+  'symmetric-cycle', 'asymmetric-cycle', 'symmetric-palindrome', 'asymmetric-palindrome',
+  'anti-phase-cycle', 'anti-palindrome',
+]);
+export const isFamily = (l: MotifLabel) => FAMILY.has(l);
+export const PERIODIC: ReadonlySet<MotifLabel> = FAMILY;
+
+const enum Fam { None = 0, Cycle, Palindrome, AntiPalindrome }
+
+export interface FamilyInput {
+  m: Matrices;
+  tau: number;
+  ridges: Ridge[];
+  turning: TurningPoint[];
+  symmetric: Uint8Array;
+  /** Bridge gaps up to this many frames between runs of the same label. */
+  gap: number;
+  /** Drop runs shorter than this many frames. */
+  minRun: number;
+}
+
+/** Smallest lag of the parallel ridges of the given colours covering each frame (∞ if none). */
+function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['colour']>): Float64Array {
+  const lag = new Float64Array(n).fill(Infinity);
+  for (const r of ridges) {
+    if (r.kind !== 'parallel' || !colours.has(r.colour)) continue;
+    // The two copies and the stretch between them: the path from the first copy's start to
+    // the second copy's end goes round once.
+    const a = Math.max(0, r.i0);
+    const b = Math.min(n - 1, r.j1);
+    for (let i = a; i <= b; i++) if (r.lag < lag[i]!) lag[i] = r.lag;
+  }
+  return lag;
+}
+
+/** How many turning points of a kind have frame i within their retraced stretch. */
+function reversalCount(n: number, tps: TurningPoint[], mirrored: boolean): Uint16Array {
+  const c = new Uint16Array(n);
+  for (const p of tps) {
+    if (p.mirrored !== mirrored) continue;
+    const a = Math.max(0, p.t - p.reach);
+    const b = Math.min(n - 1, p.t + p.reach);
+    for (let i = a; i <= b; i++) c[i]!++;
+  }
+  return c;
+}
+
+function median(values: number[]): number | undefined {
+  const v = values.filter(Number.isFinite).sort((x, y) => x - y);
+  if (v.length === 0) return undefined;
+  const m = v.length >> 1;
+  return v.length % 2 ? v[m]! : (v[m - 1]! + v[m]!) / 2;
+}
+
+/** Runs of equal non-zero codes, with gaps of up to `gap` frames bridged. */
+function runs(code: Uint8Array, gap: number): { code: number; a: number; b: number }[] {
+  const out: { code: number; a: number; b: number }[] = [];
+  let i = 0;
+  const n = code.length;
+  while (i < n) {
+    const c = code[i]!;
+    if (c === 0) { i++; continue; }
+    let b = i;
+    let j = i + 1;
+    while (j < n) {
+      if (code[j] === c) { b = j; j++; continue; }
+      // Look past a short gap for the same code.
+      let k = j;
+      while (k < n && k - b <= gap && code[k] !== c) k++;
+      if (k < n && k - b <= gap && code[k] === c) { j = k; continue; }
+      break;
+    }
+    out.push({ code: c, a: i, b });
+    i = b + 1;
+  }
+  return out;
+}
+
+/**
+ * The exclusive Z/Z* motifs. Per frame, by precedence: within a mirrored reversal (the path
+ * comes back as its own mirror through a symmetric pose) → anti-palindrome; within recurring
+ * reversals → palindrome; a repeated path (a parallel ridge in Z
+ * or Z*) → cycle; a single reversal → palindrome. A cycle run whose mirrored path mostly
+ * comes back sooner than the path itself (cyan ridges at a smaller lag than the red, e.g.
+ * walking: P/2 against P) is anti-phase; other runs are symmetric or asymmetric by the share
+ * of symmetric poses in them.
+ */
+export function familyMotifs(f: FamilyInput): Span[] {
+  const { n } = f.m;
+  const red = parallelCover(n, f.ridges, new Set(['red', 'white']));
+  const cyan = parallelCover(n, f.ridges, new Set(['cyan']));
+  const rev = reversalCount(n, f.turning, false);
+  const mrev = reversalCount(n, f.turning, true);
+  const code = new Uint8Array(n);
+  for (let i = 0; i < n; i++) {
+    let c = Fam.None;
+    if (mrev[i]! >= 1) c = Fam.AntiPalindrome;
+    else if (rev[i]! >= 2) c = Fam.Palindrome;
+    else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
+    else if (rev[i]! >= 1) c = Fam.Palindrome;
+    code[i] = c;
+  }
+  const out: Span[] = [];
+  for (const r of runs(code, f.gap)) {
+    if (r.b - r.a + 1 < f.minRun) continue;
+    let sym = 0;
+    for (let i = r.a; i <= r.b; i++) sym += f.symmetric[i]!;
+    const symmetric = sym >= 0.5 * (r.b - r.a + 1);
+    const redLags0: number[] = [];
+    for (let i = r.a; i <= r.b; i++) redLags0.push(red[i]!);
+    const P0 = median(redLags0) ?? (median(Array.from(cyan.subarray(r.a, r.b + 1))) ?? NaN) * 2;
+    const P = Number.isFinite(P0) ? lagPeriod(f.m, r.a, r.b, P0) ?? P0 : P0;
+    const antiPhase = Number.isFinite(P) && isAntiPhase(f.m, f.tau, r.a, r.b, P);
+    const redLags: number[] = [];
+    const cyanLags: number[] = [];
+    for (let i = r.a; i <= r.b; i++) { redLags.push(red[i]!); cyanLags.push(cyan[i]!); }
+    let period = Number.isFinite(P) && median(redLags) !== undefined ? P : median(redLags);
+    const half = median(cyanLags);
+    let label: MotifLabel;
+    switch (r.code as Fam) {
+      case Fam.AntiPalindrome: label = 'anti-palindrome'; break;
+      case Fam.Palindrome: label = symmetric ? 'symmetric-palindrome' : 'asymmetric-palindrome'; break;
+      default: label = antiPhase ? 'anti-phase-cycle' : symmetric ? 'symmetric-cycle' : 'asymmetric-cycle';
+    }
+    // A mirrored half period without a full one in view (a clip under one cycle long).
+    if ((label === 'anti-phase-cycle' || label === 'anti-palindrome') && period === undefined && half !== undefined) period = 2 * half;
+    if (period === undefined) period = reversalPeriod(f.turning, r.a, r.b);
+    out.push(period === undefined ? { label, a: r.a, b: r.b } : { label, a: r.a, b: r.b, period });
+  }
+  return out;
+}
+
+/** median_i M(i, i+k) over rows i in [a, b − k], at most ~200 rows. */
+function lagProfileAt(M: Float32Array, n: number, a: number, b: number, k: number, buf: number[]): number {
+  buf.length = 0;
+  const stride = Math.max(1, Math.floor((b - a + 1 - k) / 200));
+  for (let i = a; i + k <= b && i + k < n; i += stride) buf.push(M[i * n + i + k]!);
+  return median(buf) ?? Infinity;
+}
+
+/**
+ * The period of a run from its lag profile r(k) = median_i D(i, i+k) (MATH.md §10): the
+ * first deep minimum after the identity lobe (under half of the profile's peak so far),
+ * looked for up to 1.6 × the ridges' lag `hint`, refined to a fraction of a frame by a
+ * parabola through the minimum and its neighbours.
+ */
+export function lagPeriod(m: Matrices, a: number, b: number, hint: number): number | undefined {
+  const { D, n } = m;
+  const K = Math.min(Math.floor(0.75 * (b - a)), Math.ceil(1.6 * hint));
+  if (K < 3) return undefined;
+  const buf: number[] = [];
+  const r = new Float64Array(K + 2);
+  for (let k = 0; k <= K + 1 && k < n; k++) r[k] = lagProfileAt(D, n, a, b, k, buf);
+  let peak = 0;
+  for (let k = 1; k <= K; k++) {
+    if (r[k]! > peak) peak = r[k]!;
+    if (k >= 0.4 * hint && r[k]! <= 0.5 * peak && r[k]! <= r[k - 1]! && r[k]! <= r[k + 1]!) {
+      const den = r[k - 1]! - 2 * r[k]! + r[k + 1]!;
+      const shift = den > 0 ? (0.5 * (r[k - 1]! - r[k + 1]!)) / den : 0;
+      return k + Math.max(-0.5, Math.min(0.5, shift));
+    }
+  }
+  return undefined;
+}
+
+/**
+ * Anti-phase test on the lag profiles of a run (MATH.md §10): r(k) = median_i D(i, i+k) and
+ * r*(k) the same of D*. In anti-phase motion the mirrored path comes back half a period on:
+ * r* dips near P/2 to well under r there (cyan stripes between the red), and well under its
+ * own level elsewhere. A limp breaks this; a symmetric cycle has r* ≈ r.
+ */
+export function isAntiPhase(m: Matrices, tau: number, a: number, b: number, P: number): boolean {
+  const { D, Dstar, n } = m;
+  const k0 = Math.max(1, Math.floor(0.3 * P));
+  const k1 = Math.ceil(0.7 * P);
+  if (b - a < k1) return false;
+  const rows = b - a + 1;
+  const stride = Math.max(1, Math.floor(rows / 200));
+  let best = Infinity;
+  let bestR = Infinity;
+  let peak = 0;
+  const vs: number[] = [];
+  const ws: number[] = [];
+  for (let k = 1; k <= Math.min(Math.ceil(P), b - a); k++) {
+    vs.length = 0;
+    ws.length = 0;
+    for (let i = a; i + k <= b && i + k < n; i += stride) { vs.push(Dstar[i * n + i + k]!); ws.push(D[i * n + i + k]!); }
+    const rs = median(vs)!;
+    if (rs > peak) peak = rs;
+    if (k >= k0 && k <= k1 && rs < best) { best = rs; bestR = median(ws)!; }
+  }
+  return best <= tau && best <= ANTI_PHASE_RATIO * bestR && best <= ANTI_PHASE_RATIO * peak;
+}
+
+/** r*(P/2) against r(P/2) and against r*'s own peak; walking trials measure 0.18–0.47. */
+export const ANTI_PHASE_RATIO = 0.6;
+
+/** Twice the median spacing of the ordinary turning points inside [a, b] (X → Y → X). */
+function reversalPeriod(tps: TurningPoint[], a: number, b: number): number | undefined {
+  const ts = tps.filter((p) => !p.mirrored && p.t >= a && p.t <= b).map((p) => p.t);
+  if (ts.length < 2) return undefined;
+  const gaps: number[] = [];
+  for (let k = 1; k < ts.length; k++) gaps.push(ts[k]! - ts[k - 1]!);
+  return 2 * median(gaps)!;
+}
+
+/** Union of intervals, merged when overlapping or within `gap`; keeps the median period. */
+export function mergeSpans(spans: Span[], gap: number): Span[] {
+  const byLabel = new Map<MotifLabel, Span[]>();
+  for (const s of spans) {
+    const l = byLabel.get(s.label);
+    if (l) l.push(s); else byLabel.set(s.label, [s]);
+  }
+  const out: Span[] = [];
+  for (const [label, list] of byLabel) {
+    list.sort((x, y) => x.a - y.a);
+    let cur: Span | null = null;
+    let periods: number[] = [];
+    const flush = () => {
+      if (!cur) return;
+      const p = median(periods);
+      out.push(p === undefined ? { label, a: cur.a, b: cur.b } : { label, a: cur.a, b: cur.b, period: p });
+    };
+    for (const s of list) {
+      if (cur && s.a <= cur.b + gap) {
+        cur.b = Math.max(cur.b, s.b);
+        if (s.period !== undefined) periods.push(s.period);
+      } else {
+        flush();
+        cur = { label, a: s.a, b: s.b };
+        periods = s.period !== undefined ? [s.period] : [];
+      }
+    }
+    flush();
+  }
+  return out.sort((x, y) => x.a - y.a || x.b - y.b);
+}
+
+/** Plain-Z motifs read directly from ridges, turning points, stillness and symmetric runs. */
+export function plainMotifs(input: {
+  n: number; ridges: Ridge[]; turning: TurningPoint[]; still: [number, number][];
+  symmetric: Uint8Array; minRun: number; gap: number; reversalContrast: number;
+}): Span[] {
+  const { n } = input;
+  const spans: Span[] = [];
+  for (const [a, b] of input.still) spans.push({ label: 'stillness', a, b });
+  for (const r of input.ridges) {
+    if (r.colour === 'cyan') continue;
+    if (r.kind === 'parallel') spans.push({ label: 'path-repetition', a: r.i0, b: Math.min(n - 1, r.j1), period: r.lag });
+    else if (r.contrast <= input.reversalContrast) spans.push({ label: 'path-reversal', a: r.i0, b: Math.min(n - 1, r.j0) });
+  }
+  for (const p of input.turning) {
+    if (p.mirrored) continue;
+    spans.push({ label: 'path-reversal', a: Math.max(0, p.t - p.reach), b: Math.min(n - 1, p.t + p.reach) });
+  }
+  // Symmetric path: a run of symmetric poses (the white identity axis).
+  const sym = input.symmetric;
+  let i = 0;
+  while (i < n) {
+    if (!sym[i]) { i++; continue; }
+    let b = i;
+    while (b + 1 < n && (sym[b + 1] || (b + 2 < n && sym[b + 2]))) b++;
+    if (b - i + 1 >= input.minRun) spans.push({ label: 'symmetric-path', a: i, b });
+    i = b + 1;
+  }
+  return mergeSpans(spans, input.gap);
+}
