@@ -1,0 +1,60 @@
+/**
+ * The motion graph of a body-image sequence (thesis §4.3, issue 5 item 4), through the
+ * motion-graph module (src/graph). That module reads distances: D = 1 − Z and D* = 1 − Z*
+ * here, so Z_ii = 1 is D_ii = 0 and the plot reads the same. Its thresholds are joint angles
+ * (θ with d = 1 − cos(θ/2)); for masks they are set from overlaps instead, converted to the
+ * angle that gives the same distance.
+ */
+import { analyzeMotion, distanceToAngle, type GraphThresholds, type MotionAnalysis } from '../graph';
+
+/** Overlap levels that play the roles of the mocap thresholds (MATH.md §4, §10) for masks. */
+export interface MaskGraphLevels {
+  /** Two body images are "proximate" (a light pixel) when Z ≥ this. */
+  proximity: number;
+  /** A body image is symmetric when Z*_ii ≥ this. */
+  symmetric: number;
+  /** During stillness every pair of body images overlaps at least this much. */
+  stillness: number;
+  /** Key states and paths overlapping at least this much are the same. */
+  cluster: number;
+}
+
+/**
+ * Chosen on the synthetic performer (tests/unit/camera-graph.test.ts) and the fake-webcam
+ * clip: masks of one pose seen twice overlap ≥ 0.97 (grid quantisation, sensor noise), a
+ * symmetric pose has Z*_ii ≥ 0.95 while raising one arm drops it to ≈ 0.7, and arms up
+ * against arms down overlap ≈ 0.75.
+ */
+export const DEFAULT_MASK_LEVELS: Readonly<MaskGraphLevels> = Object.freeze({
+  proximity: 0.88,
+  symmetric: 0.93,
+  stillness: 0.97,
+  cluster: 0.9,
+});
+
+export function maskThresholds(levels: MaskGraphLevels = DEFAULT_MASK_LEVELS): Partial<GraphThresholds> {
+  for (const [k, v] of Object.entries(levels)) {
+    if (!(v > 0 && v < 1)) throw new RangeError(`mask graph: level ${k} must be in (0, 1), not ${v}`);
+  }
+  return {
+    thetaHalf: distanceToAngle(1 - levels.proximity),
+    thetaS: distanceToAngle(1 - levels.symmetric),
+    stillnessAngle: distanceToAngle(1 - levels.stillness),
+    clusterTolerance: distanceToAngle(1 - levels.cluster),
+  };
+}
+
+/**
+ * Motifs, classification and motion graph of n body images from their full Z and Z*
+ * (row-major n × n). Frames are 1-based in the result, as everywhere in src/graph.
+ */
+export function bodyImageGraph(z: Float32Array, zStar: Float32Array, n: number, fps: number, levels?: MaskGraphLevels, frameStep = 1): MotionAnalysis {
+  if (z.length !== n * n || zStar.length !== n * n) throw new RangeError(`mask graph: Z and Z* must hold n × n = ${n * n} values`);
+  const D = new Float32Array(n * n);
+  const Dstar = new Float32Array(n * n);
+  for (let k = 0; k < n * n; k++) {
+    D[k] = 1 - z[k]!;
+    Dstar[k] = 1 - zStar[k]!;
+  }
+  return analyzeMotion({ D, Dstar, n, fps, frameStep }, maskThresholds(levels));
+}

@@ -1,0 +1,538 @@
+/**
+ * The camera panel end to end in headless Chromium (issue 5): Chromium's fake webcam plays a
+ * .y4m this test writes — a figure on a static background, first empty, then moving both arms
+ * together, then one arm — and the test checks that the mask follows the drawn figure, that
+ * the live plot's identity axis is white for the symmetric part and red for the one-arm part,
+ * that the pipeline keeps up at 640×480, that exports work, that a denied permission shows the
+ * message, and that video files (a recorded webm, and a real clip when present) give a plot.
+ *
+ * It uses the shared build (tests/e2e/setup.ts) when the page mounts the camera panel; until
+ * then it builds a one-panel page of its own from the same sources. PP_CAMERA_SITE=<url> tests
+ * another served build instead.
+ */
+import { chromium, type BrowserContext, type Page } from 'playwright-core';
+import { closeSync, existsSync, mkdirSync, mkdtempSync, openSync, rmSync, writeFileSync, writeSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import { backgroundImage, figureFrame, figureMask, performancePose, type Performance } from '../../src/camera/figure';
+import { centroid, maskMoments } from '../../src/camera/grid';
+import { growShrink } from '../../src/camera/image';
+import { decodeNpy } from '../../src/similarity/npy';
+import { y4mFrame, y4mHeader } from '../../src/camera/y4m';
+import { DATA_DIR, PROJECT_ROOT } from '../dataDir';
+import { ARTIFACTS } from './browser';
+import { serveStatic, type StaticServer } from './server';
+
+const W = 640;
+const H = 480;
+const FPS = 30;
+const PERF: Performance = { width: W, height: H, fps: FPS, emptyFrames: 60, symmetricFrames: 75, oneArmFrames: 75 };
+const TOTAL = PERF.emptyFrames + PERF.symmetricFrames + PERF.oneArmFrames;
+const GROW = 2;
+const BASE_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+
+interface Truth { area: number; cx: number; cy: number }
+
+let work = '';
+let y4m = '';
+let siteUrl = '';
+let ownServer: StaticServer | null = null;
+let truth: Truth[] = [];
+
+/** The truth the pipeline should find: the drawn figure closed by the same grow/shrink. */
+function truthOf(k: number): Truth {
+  const pose = performancePose(PERF, k);
+  if (!pose) return { area: 0, cx: NaN, cy: NaN };
+  const full = figureMask(pose, W, H);
+  const m0 = maskMoments(full, W, H);
+  // Closing acts within GROW pixels of the figure: a crop with a margin is exact and fast.
+  const pad = GROW + 2;
+  const x0 = Math.max(0, m0.x0 - pad), y0 = Math.max(0, m0.y0 - pad);
+  const cw = Math.min(W, m0.x1 + pad) - x0, ch = Math.min(H, m0.y1 + pad) - y0;
+  const crop = new Uint8Array(cw * ch);
+  for (let y = 0; y < ch; y++) crop.set(full.subarray((y + y0) * W + x0, (y + y0) * W + x0 + cw), y * cw);
+  growShrink(crop, cw, ch, GROW);
+  const m = maskMoments(crop, cw, ch);
+  const c = centroid(m);
+  return { area: m.area, cx: c.x + x0, cy: c.y + y0 };
+}
+
+function writeClip(path: string): void {
+  const bg = backgroundImage(W, H);
+  const fd = openSync(path, 'w');
+  writeSync(fd, y4mHeader(W, H, FPS));
+  const buf = new Uint8Array(W * H * 3 / 2 + 6);
+  for (let k = 0; k < TOTAL; k++) writeSync(fd, y4mFrame(figureFrame(performancePose(PERF, k), W, H, bg, 3, k + 1), W, H, buf));
+  closeSync(fd);
+}
+
+/** A one-panel page built from the project's sources, for when the page does not mount the panel yet. */
+async function buildHarness(dir: string): Promise<string> {
+  const { build } = await import('vite');
+  const root = join(dir, 'harness');
+  mkdirSync(root, { recursive: true });
+  const panel = join(PROJECT_ROOT, 'src', 'views', 'cameraPanel.ts').replace(/\\/g, '/');
+  writeFileSync(join(root, 'index.html'), `<!doctype html><html><head><meta charset="utf-8"><title>camera</title><link rel="icon" href="data:,"></head>
+<body><p data-testid="status">camera harness</p><section id="camera-panel"></section>
+<script type="module">import { mountCameraPanel } from '${panel}'; mountCameraPanel(document.querySelector('#camera-panel'));</script></body></html>`);
+  await build({
+    root, configFile: false, logLevel: 'warn', base: './',
+    worker: { format: 'es' },
+    server: { fs: { allow: [PROJECT_ROOT, root] } },
+    build: { outDir: join(root, 'dist'), target: 'es2022', chunkSizeWarningLimit: 12_000, assetsInlineLimit: (f: string) => (f.endsWith('.wasm') ? false : undefined) },
+  });
+  ownServer = await serveStatic(join(root, 'dist'));
+  return ownServer.url;
+}
+
+async function launch(extra: string[]): Promise<{ context: BrowserContext; page: Page; problems: string[]; close(): Promise<void> }> {
+  const dir = mkdtempSync(join(tmpdir(), 'pp-cam-'));
+  const context = await chromium.launchPersistentContext(dir, {
+    executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 900 }, acceptDownloads: true,
+    args: [...BASE_ARGS, ...extra],
+  });
+  const page = context.pages()[0] ?? await context.newPage();
+  const problems: string[] = [];
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  return { context, page, problems, async close() { await context.close(); rmSync(dir, { recursive: true, force: true }); } };
+}
+
+/** A 64 × 48 picture of the empty scene, to recognise it in the camera's picture. */
+function smallBackground(): number[] {
+  const bg = backgroundImage(W, H);
+  const out: number[] = [];
+  for (let y = 0; y < 48; y++) for (let x = 0; x < 64; x++) {
+    const q = ((y * 10 + 5) * W + x * 10 + 5) * 4;
+    out.push(bg[q]!, bg[q + 1]!, bg[q + 2]!);
+  }
+  return out;
+}
+
+/**
+ * Waits until the video shows the empty scene; with `fresh`, until it has just become empty
+ * (the clip looped), so the whole empty stretch is ahead.
+ */
+async function waitForEmptyScene(page: Page, fresh: boolean): Promise<void> {
+  await page.evaluate(async ([ref, needTransition]) => {
+    const v = document.querySelector<HTMLVideoElement>('[data-testid="camera-video"]')!;
+    const c = document.createElement('canvas');
+    c.width = 640; c.height = 480;
+    const g = c.getContext('2d', { willReadFrequently: true })!;
+    let sawFigure = !needTransition;
+    const t0 = performance.now();
+    for (;;) {
+      g.drawImage(v, 0, 0, 640, 480);
+      const d = g.getImageData(0, 0, 640, 480).data;
+      let diff = 0;
+      for (let y = 0, k = 0; y < 48; y++) for (let x = 0; x < 64; x++, k += 3) {
+        const q = ((y * 10 + 5) * 640 + x * 10 + 5) * 4;
+        diff += Math.abs(d[q]! - ref[k]!) + Math.abs(d[q + 1]! - ref[k + 1]!) + Math.abs(d[q + 2]! - ref[k + 2]!);
+      }
+      const empty = diff / (64 * 48 * 3) < 3;
+      if (!empty) sawFigure = true;
+      else if (sawFigure) return;
+      if (performance.now() - t0 > 30_000) throw new Error('the camera never showed the empty scene');
+      await new Promise((r) => setTimeout(r, 20));
+    }
+  }, [smallBackground(), fresh] as const);
+}
+
+const panelData = (page: Page) => page.evaluate(() => ({ ...document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset }));
+
+async function waitData(page: Page, key: string, test: (v: string) => boolean, timeout: number): Promise<void> {
+  const src = test.toString();
+  await page.waitForFunction(([k, f]) => {
+    const v = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset[k];
+    // eslint-disable-next-line no-new-func
+    return v !== undefined && (new Function(`return (${f})`)() as (v: string) => boolean)(v);
+  }, [key, src] as const, { timeout, polling: 50 });
+}
+
+beforeAll(async () => {
+  work = mkdtempSync(join(tmpdir(), 'pp-cam-clip-'));
+  y4m = join(work, 'figure.y4m');
+  writeClip(y4m);
+  truth = Array.from({ length: TOTAL }, (_, k) => truthOf(k));
+  if (process.env.PP_CAMERA_SITE) { siteUrl = process.env.PP_CAMERA_SITE; return; }
+  const site = inject('site');
+  // Does the page mount the camera panel? (It will once src/main.ts calls mountCameraPanel.)
+  const probe = await launch([]);
+  let hasPanel = false;
+  try {
+    await probe.page.goto(site.isolated);
+    hasPanel = await probe.page.waitForSelector('[data-testid="camera-start"]', { timeout: 15_000 }).then(() => true, () => false);
+  } finally {
+    await probe.close();
+  }
+  siteUrl = hasPanel ? site.isolated : await buildHarness(work);
+  if (!hasPanel) console.warn('[camera e2e] the page does not mount the camera panel yet: testing a one-panel build of src/views/cameraPanel.ts');
+}, 180_000);
+
+afterAll(async () => {
+  await ownServer?.close();
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+describe('camera panel with the fake webcam', () => {
+  it('masks follow the figure, the identity axis is white then red, and it keeps up at 640×480', async () => {
+    const s = await launch(['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${y4m}`]);
+    const { page } = s;
+    try {
+      await page.goto(siteUrl);
+      await page.fill('[data-testid="countdown"]', '0');
+      await page.click('[data-testid="camera-start"]');
+      await waitData(page, 'state', (v) => v === 'live', 30_000);
+      // Like a person stepping out of view: capture when the camera shows the empty scene.
+      let noise = Infinity;
+      for (let attempt = 0; attempt < 3 && noise >= 10; attempt++) {
+        await waitForEmptyScene(page, attempt > 0);
+        await page.click('[data-testid="capture-background"]');
+        await page.waitForFunction((n) => {
+          const d = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset;
+          return d.background === 'set' && d.backgroundCount === String(n);
+        }, attempt + 1, { timeout: 60_000, polling: 50 });
+        noise = Number((await panelData(page)).noise);
+      }
+      // A clean background: only the sensor noise we drew (±3 per channel) remains.
+      expect(noise).toBeLessThan(10);
+      await waitData(page, 'frames', (v) => Number(v) >= 1, 30_000);
+      const tStart = Date.now();
+      // More than one loop of the clip (6.5 s).
+      await page.waitForTimeout(8_000);
+      const live = await panelData(page);
+      const seconds = (Date.now() - tStart) / 1000;
+      await page.screenshot({ path: join(ARTIFACTS, 'camera-live.png'), fullPage: true });
+
+      // ---- throughput (reported; asserted loosely, the machine is shared)
+      const perf = {
+        source: live.source, engine: live.engine,
+        fps: Number(live.fps), framesPerSecondOverall: Number(live.frames) / seconds,
+        msWorker: Number(live.msWorker), msConvert: Number(live.msConvert), msMask: Number(live.msMask), msGrid: Number(live.msGrid),
+        msPage: Number(live.msMain) + Number(live.msGrab), dropped: Number(live.dropped),
+      };
+      mkdirSync(ARTIFACTS, { recursive: true });
+      writeFileSync(join(ARTIFACTS, 'camera-perf.json'), JSON.stringify(perf, null, 2));
+      console.log(`[camera e2e] ${perf.source} ${perf.engine}: ${perf.fps.toFixed(1)} fps (last 2 s), worker ${perf.msWorker.toFixed(1)} ms/frame ` +
+        `(convert ${perf.msConvert}, mask ${perf.msMask}, grid ${perf.msGrid}), page ${perf.msPage.toFixed(1)} ms, dropped ${perf.dropped}`);
+      expect(live.source).toBe('640x480');
+      expect(live.engine).toBe('opencv');
+      // Loose on purpose: the machine is shared. A broken pipeline (a few fps) still fails.
+      expect(perf.fps).toBeGreaterThan(10);
+
+      // ---- the recording, frame by frame, read back by scrubbing (after Stop it stays)
+      await page.click('[data-testid="camera-stop"]');
+      await waitData(page, 'state', (v) => v === 'idle', 10_000);
+      const rec = await page.evaluate(() => {
+        const panel = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!;
+        const scrub = panel.querySelector<HTMLInputElement>('[data-testid="camera-scrub"]')!;
+        const out: { t: number; area: number; cx: number; cy: number; zs: number }[] = [];
+        const n = Number(scrub.max) + 1;
+        for (let k = 0; k < n; k++) {
+          scrub.value = String(k);
+          scrub.dispatchEvent(new Event('input'));
+          const d = panel.dataset;
+          out.push({ t: Number(d.scrubTime), area: Number(d.scrubArea), cx: Number(d.scrubCx), cy: Number(d.scrubCy), zs: Number(d.scrubZStarIi) });
+        }
+        return out;
+      });
+      expect(rec.length).toBeGreaterThan(150);
+
+      // Align the recording with the clip. The fake camera's clock drifts from the clip's frame
+      // count when the machine is busy (late frames are delivered late, not skipped), so the
+      // recording is followed frame by frame: each mask must equal the drawn figure of a clip
+      // frame at most 3 frames from where its timestamp puts it after the previous match, in
+      // order. The start comes from the offset that best explains the first second.
+      const wrap = (i: number) => ((i % TOTAL) + TOTAL) % TOTAL;
+      const matches = (k: number, p: number) => {
+        const tr = truth[wrap(p)]!;
+        const r = rec[k]!;
+        if (!tr.area || !r.area) return tr.area === r.area ? 0 : Infinity;
+        const dc = Math.hypot(tr.cx - r.cx, tr.cy - r.cy);
+        const da = Math.abs(r.area / tr.area - 1);
+        return dc < 2.5 && da < 0.05 ? dc + 50 * da : Infinity;
+      };
+      const head = Math.min(rec.length, 30);
+      let start = 0;
+      let startScore = -1;
+      for (let c = 0; c < TOTAL; c++) {
+        let hits = 0;
+        for (let k = 0; k < head; k++) if (Number.isFinite(matches(k, c + Math.round((rec[k]!.t - rec[0]!.t) * FPS)))) hits++;
+        if (hits > startScore) { startScore = hits; start = c; }
+      }
+      const clipIndex = new Int32Array(rec.length);
+      const matched = new Uint8Array(rec.length);
+      let prev = start;
+      let drift = 0;
+      let resyncs = 0;
+      for (let k = 0; k < rec.length; k++) {
+        const adv = k === 0 ? 0 : Math.round((rec[k]!.t - rec[k - 1]!.t) * FPS);
+        let best = prev + adv;
+        let bestS = Infinity;
+        for (let d = Math.max(k === 0 ? 0 : 1, adv - 3); d <= adv + 3; d++) {
+          const sc = matches(k, prev + d) + 0.01 * Math.abs(d - adv);
+          if (sc < bestS) { bestS = sc; best = prev + d; }
+        }
+        if (!Number.isFinite(bestS) && rec[k]!.area > 0) {
+          // Lost (the clock drifted unseen through the empty stretch): re-acquire nearby.
+          for (let d = adv - 20; d <= adv + 20; d++) {
+            const sc = matches(k, prev + d) + 0.01 * Math.abs(d - adv);
+            if (sc < bestS) { bestS = sc; best = prev + d; }
+          }
+          if (Number.isFinite(bestS)) resyncs++;
+        }
+        if (Number.isFinite(bestS)) matched[k] = 1;
+        drift += best - (prev + adv);
+        clipIndex[k] = wrap(best);
+        prev = best;
+      }
+      let checked = 0, good = 0, emptyOk = 0, emptyChecked = 0;
+      const seg = (i: number) => (i < PERF.emptyFrames ? 0 : i < PERF.emptyFrames + PERF.symmetricFrames ? 1 : 2);
+      const worst: string[] = [];
+      const clipOf = (k: number) => clipIndex[k]!;
+      for (let k = 0; k < rec.length; k++) {
+        const p = clipOf(k);
+        // Skip frames next to a cut (the pose jumps there).
+        if ([0, PERF.emptyFrames, PERF.emptyFrames + PERF.symmetricFrames, TOTAL].some((b) => Math.abs(p - b) <= 3)) continue;
+        if (seg(p) === 0) {
+          emptyChecked++;
+          if (rec[k]!.area === 0) emptyOk++;
+          else if (worst.length < 5) worst.push(`frame ${k} (clip ${p}) should be empty: ${JSON.stringify(rec[k])}`);
+          continue;
+        }
+        checked++;
+        if (matched[k]) good++;
+        else if (worst.length < 5) worst.push(`frame ${k} (clip ${p}): ${JSON.stringify(rec[k])} vs ${JSON.stringify(truth[p])}`);
+      }
+      console.log(`[camera e2e] clip frame of the first recorded frame ${start}, clock drift ${drift} frames over ${rec.length} (${resyncs} re-syncs); ${good}/${checked} figure frames within 2.5 px and 5 % area; ${emptyOk}/${emptyChecked} empty frames empty`);
+      expect(checked).toBeGreaterThan(100);
+      // At most one re-sync per pass through the empty stretch (the clip loops every 6.5 s).
+      expect(resyncs).toBeLessThanOrEqual(2);
+      expect(good / checked, worst.join('\n')).toBeGreaterThan(0.9);
+      expect(emptyOk, worst.join('\n')).toBe(emptyChecked);
+
+      // ---- the live plot's identity axis: white for the symmetric part, red for one arm.
+      // A recorded frame whose last 14 frames all lie well inside the segment: the right end
+      // of the live window then shows only that segment on the identity axis.
+      const frameIn = (segment: number) => {
+        const start = segment === 1 ? PERF.emptyFrames : PERF.emptyFrames + PERF.symmetricFrames;
+        const end = segment === 1 ? PERF.emptyFrames + PERF.symmetricFrames : TOTAL;
+        for (let k = rec.length - 1; k >= 14; k--) {
+          let inside = true;
+          for (let d = 0; d < 14 && inside; d++) {
+            const c = clipOf(k - d);
+            inside = c >= start + 4 && c < end - 4 && clipOf(k - d) <= clipOf(k);
+          }
+          if (inside) return k;
+        }
+        return -1;
+      };
+      const axisColour = async (k: number) => {
+        await page.evaluate((f) => {
+          const scrub = document.querySelector<HTMLInputElement>('[data-testid="camera-scrub"]')!;
+          scrub.value = String(f);
+          scrub.dispatchEvent(new Event('input'));
+        }, k);
+        return page.evaluate(() => {
+          const c = document.querySelector<HTMLCanvasElement>('[data-testid="camera-live-plot"]')!;
+          const g = c.getContext('2d')!;
+          const w = c.width, h = c.height;
+          // The last 12 frames on the identity axis (bottom two rows, right end).
+          const img = g.getImageData(w - 24, h - 2, 24, 2).data;
+          let r = 0, gg = 0, n = 0;
+          for (let q = 0; q < img.length; q += 4) { if (img[q + 3] === 255) { r += img[q]!; gg += img[q + 1]!; n++; } }
+          return { r: r / n, g: gg / n, n, zs: Number(document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset.scrubZStarIi) };
+        });
+      };
+      const kSym = frameIn(1);
+      const kOne = frameIn(2);
+      expect(kSym).toBeGreaterThan(0);
+      expect(kOne).toBeGreaterThan(0);
+      const sym = await axisColour(kSym);
+      await page.screenshot({ path: join(ARTIFACTS, 'camera-symmetric.png'), fullPage: true });
+      const one = await axisColour(kOne);
+      await page.screenshot({ path: join(ARTIFACTS, 'camera-one-arm.png'), fullPage: true });
+      console.log(`[camera e2e] identity axis: symmetric rgb(${sym.r.toFixed(0)}, ${sym.g.toFixed(0)}) Z*ii ${sym.zs}; one arm rgb(${one.r.toFixed(0)}, ${one.g.toFixed(0)}) Z*ii ${one.zs}`);
+      expect(sym.n).toBeGreaterThan(20);
+      // White: both channels bright.
+      expect(sym.r).toBeGreaterThan(235);
+      expect(sym.g).toBeGreaterThan(0.92 * sym.r);
+      expect(sym.zs).toBeGreaterThan(0.95);
+      // Red: Z bright, Z* clearly lower.
+      expect(one.r).toBeGreaterThan(235);
+      expect(one.g).toBeLessThan(0.85 * one.r);
+      expect(one.zs).toBeLessThan(0.85);
+
+      // ---- exports: the matrices of the whole recording, then the plot as PNG
+      const downloads: { name: string; path: string }[] = [];
+      page.on('download', async (d) => { downloads.push({ name: d.suggestedFilename(), path: (await d.path()) ?? '' }); });
+      await page.click('[data-testid="camera-export-npy"]');
+      await page.click('[data-testid="camera-export-png"]');
+      await expect.poll(() => downloads.filter((d) => d.path).length, { timeout: 20_000 }).toBe(3);
+      const zFile = downloads.find((d) => /_Z\.npy$/.test(d.name))!;
+      const zsFile = downloads.find((d) => /_Zstar\.npy$/.test(d.name))!;
+      expect(downloads.some((d) => /\.png$/.test(d.name))).toBe(true);
+      const { readFileSync } = await import('node:fs');
+      const Z = decodeNpy(readFileSync(zFile.path));
+      const Zs = decodeNpy(readFileSync(zsFile.path));
+      const n = Z.shape[0]!;
+      expect(Z.shape).toEqual([n, n]);
+      expect(n).toBe(rec.length);
+      for (let i = 0; i < n; i += 7) {
+        expect(Z.data[i * n + i]).toBe(rec[i]!.area > 0 ? 1 : 0);
+        for (let j = 0; j < n; j += 11) {
+          expect(Z.data[i * n + j]).toBe(Z.data[j * n + i]);
+          expect(Zs.data[i * n + j]).toBe(Zs.data[j * n + i]);
+        }
+      }
+
+      // ---- hovering the live plot shows the two body images and their Z, Z*
+      const box = (await page.locator('[data-testid="camera-live-plot"]').boundingBox())!;
+      await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.7);
+      await expect.poll(() => page.textContent('[data-testid="camera-hover"]')).toMatch(/frames \d+ .* and \d+ .*Z\*/s);
+      const drawn = await page.evaluate(() => {
+        const c = document.querySelector<HTMLCanvasElement>('[data-testid="hover-i"]')!;
+        const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+        let opaque = 0;
+        for (let q = 3; q < d.length; q += 4) if (d[q]! > 128) opaque++;
+        return opaque;
+      });
+      // A body image: the figure's pixels, a sizeable part of the thumbnail.
+      expect(drawn).toBeGreaterThan(50);
+
+      // ---- the whole recording in the page's triangle view (shown on Stop)
+      await page.waitForSelector('[data-testid="camera-full"] [data-testid="triangle-canvas"]', { timeout: 10_000 });
+
+      // ---- its motion graph, through src/graph
+      await page.click('[data-testid="camera-graph"]');
+      await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="camera-graph-result"]')?.dataset.nodes !== undefined, undefined, { timeout: 30_000 });
+      const graph = await page.evaluate(() => ({ ...document.querySelector<HTMLElement>('[data-testid="camera-graph-result"]')!.dataset }));
+      console.log(`[camera e2e] motion graph: ${graph.nodes} states, ${graph.edges} paths; reading: ${graph.labels}`);
+      expect(Number(graph.nodes)).toBeGreaterThan(1);
+      expect(s.problems).toEqual([]);
+    } finally {
+      await s.close();
+    }
+  });
+
+  it('a denied permission shows the message and the panel keeps working', async () => {
+    // No --use-fake-ui-for-media-stream: the permission request is refused.
+    const s = await launch(['--use-fake-device-for-media-stream']);
+    const { page } = s;
+    try {
+      await page.goto(siteUrl);
+      await page.click('[data-testid="camera-start"]');
+      await waitData(page, 'state', (v) => v === 'denied', 20_000);
+      const msg = await page.textContent('[data-testid="camera-message"]');
+      expect(msg).toMatch(/permission was denied/i);
+      expect(msg).toMatch(/video file/i);
+      // The rest still works: the button can be pressed again, files can be opened, the page answers.
+      expect(await page.isEnabled('[data-testid="camera-start"]')).toBe(true);
+      expect(await page.isEnabled('[data-testid="video-file"]')).toBe(true);
+      expect(await page.textContent('[data-testid="status"]')).toBeTruthy();
+      expect(s.problems).toEqual([]);
+    } finally {
+      await s.close();
+    }
+  });
+});
+
+describe('camera panel with video files', () => {
+  it('a recorded webm gives masks that follow the figure and the whole plot', async () => {
+    const s = await launch([]);
+    const { page } = s;
+    try {
+      await page.goto(siteUrl);
+      // Record a 3 s clip in the page: a dark figure sliding right over a light wall (VP8).
+      const b64 = await page.evaluate(async () => {
+        const c = document.createElement('canvas');
+        c.width = 320; c.height = 240;
+        const g = c.getContext('2d')!;
+        const stream = c.captureStream(30);
+        const rec = new MediaRecorder(stream, { mimeType: 'video/webm;codecs=vp8', videoBitsPerSecond: 2_000_000 });
+        const chunks: Blob[] = [];
+        rec.ondataavailable = (e) => chunks.push(e.data);
+        const t0 = performance.now();
+        const draw = (x: number) => {
+          g.fillStyle = '#d8d4cc'; g.fillRect(0, 0, 320, 240);
+          g.fillStyle = '#b0a890'; g.fillRect(0, 200, 320, 40);
+          if (x >= 0) {
+            g.fillStyle = '#203070';
+            g.beginPath(); g.arc(x, 60, 14, 0, 2 * Math.PI); g.fill();
+            g.fillRect(x - 18, 78, 36, 80); g.fillRect(x - 16, 158, 12, 60); g.fillRect(x + 4, 158, 12, 60);
+          }
+        };
+        draw(-1);
+        rec.start(100);
+        await new Promise<void>((done) => {
+          const tick = () => {
+            const t = (performance.now() - t0) / 1000;
+            // Empty for the first second, then the figure slides from x = 80 to 240.
+            draw(t < 1 ? -1 : 80 + 80 * (t - 1));
+            if (t < 3) requestAnimationFrame(tick); else done();
+          };
+          tick();
+        });
+        await new Promise<void>((done) => { rec.onstop = () => done(); rec.stop(); });
+        const buf = new Uint8Array(await new Blob(chunks, { type: 'video/webm' }).arrayBuffer());
+        let bin = '';
+        for (let k = 0; k < buf.length; k += 0x8000) bin += String.fromCharCode(...buf.subarray(k, k + 0x8000));
+        return btoa(bin);
+      });
+      await page.setInputFiles('[data-testid="video-file"]', { name: 'figure.webm', mimeType: 'video/webm', buffer: Buffer.from(b64, 'base64') });
+      await waitData(page, 'videoDone', (v) => v === 'true', 60_000);
+      const rec = await page.evaluate(() => {
+        const panel = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!;
+        const scrub = panel.querySelector<HTMLInputElement>('[data-testid="camera-scrub"]')!;
+        const out: { t: number; area: number; cx: number }[] = [];
+        for (let k = 0; k <= Number(scrub.max); k++) {
+          scrub.value = String(k);
+          scrub.dispatchEvent(new Event('input'));
+          out.push({ t: Number(panel.dataset.scrubTime), area: Number(panel.dataset.scrubArea), cx: Number(panel.dataset.scrubCx) });
+        }
+        return { frames: out, full: Number(panel.dataset.fullPlot) };
+      });
+      expect(rec.frames.length).toBeGreaterThan(40);
+      expect(rec.full).toBe(rec.frames.length);
+      // Masks are empty before the figure enters, and then its centroid moves right at 80 px/s.
+      const withFigure = rec.frames.filter((f) => f.t > 1.3 && f.t < 2.8);
+      expect(withFigure.length).toBeGreaterThan(20);
+      for (const f of withFigure) {
+        expect(f.area).toBeGreaterThan(2500);
+        expect(Math.abs(f.cx - (80 + 80 * (f.t - 1)))).toBeLessThan(12);
+      }
+      await page.waitForSelector('[data-testid="camera-full"] [data-testid="triangle-canvas"]');
+      expect(s.problems).toEqual([]);
+    } finally {
+      await s.close();
+    }
+  });
+
+  it('a real clip from the data folder plays through the pipeline', async (ctx) => {
+    const clip = join(DATA_DIR, 'video', 'short_hamilton_clip.mp4');
+    if (!existsSync(clip)) { ctx.skip(); return; }
+    const s = await launch([]);
+    const { page } = s;
+    try {
+      await page.goto(siteUrl);
+      const h264 = await page.evaluate(() => document.createElement('video').canPlayType('video/mp4; codecs="avc1.42E01E"'));
+      if (!h264) {
+        console.warn('[camera e2e] this Chromium has no H.264 decoder: the mp4 smoke test is skipped');
+        ctx.skip();
+        return;
+      }
+      await page.setInputFiles('[data-testid="video-file"]', clip);
+      await waitData(page, 'videoDone', (v) => v === 'true', 90_000);
+      const d = await panelData(page);
+      // 10 s at 29.97 fps; a moving camera makes poor masks, but every frame is analysed.
+      expect(Number(d.frames)).toBeGreaterThan(200);
+      expect(d.source).toBe('640x360');
+      expect(Number(d.fullPlot)).toBe(Number(d.frames));
+      expect(s.problems).toEqual([]);
+    } finally {
+      await s.close();
+    }
+  });
+});
