@@ -1,0 +1,36 @@
+/**
+ * Playback at the clip's fps times the chosen rate, driven by animation frames: the cursor
+ * advances by elapsed time (not by one frame per refresh), so a 120 fps clip plays in real
+ * time on a 60 Hz screen and a slow frame does not slow the motion down. Loops at the end.
+ */
+import type { AppState, Store } from './store';
+import type { LoadedClip } from './clipData';
+
+export function startPlayback(store: Store<AppState>, current: (s: AppState) => LoadedClip | null): void {
+  let raf = 0;
+  let last = 0;
+  let t = 0;
+
+  const tick = (now: number) => {
+    raf = 0;
+    const s = store.state;
+    const clip = current(s);
+    if (!s.playing || !clip) return;
+    // Resynchronise when someone else moved the cursor.
+    if (Math.floor(t) !== s.cursor) t = s.cursor;
+    const dt = Math.min(0.25, (now - last) / 1000);
+    last = now;
+    t += dt * clip.fps * s.speed;
+    if (t >= clip.nFrames) t %= clip.nFrames;
+    store.set({ cursor: Math.floor(t) });
+    raf = requestAnimationFrame(tick);
+  };
+
+  store.subscribe((s, prev) => {
+    if (s.playing && !prev.playing && raf === 0) {
+      t = s.cursor;
+      last = performance.now();
+      raf = requestAnimationFrame(tick);
+    }
+  });
+}

@@ -1,0 +1,405 @@
+/**
+ * The stick figure (three.js): bones as shaded cylinders from the clip's joint positions,
+ * left limbs amber and right limbs violet, a floor grid, an orbit camera that follows the
+ * root. Optional: a ghost pose (frame j of a hovered plot cell), the mirror ghost (W Ψ at the
+ * same time, drawn by reflecting the pose in the body's sagittal plane and swapping left and
+ * right) and the root's trail on the floor.
+ *
+ * The container carries `data-frame` (the pose shown) and `data-ghost-frame`, read by tests.
+ */
+import {
+  AmbientLight, BufferGeometry, Color, CylinderGeometry, DirectionalLight, Float32BufferAttribute, Fog,
+  HemisphereLight, InstancedMesh, Line, LineBasicMaterial, LineSegments, Matrix4, Mesh, MeshBasicMaterial, MeshLambertMaterial,
+  PerspectiveCamera, Quaternion, Scene, SphereGeometry, Vector2, Vector3, WebGLRenderer,
+} from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import type { LoadedClip } from '../app/clipData';
+
+export interface FigureOptions {
+  mirror: boolean;
+  trail: boolean;
+  follow: boolean;
+}
+
+export interface StickFigure {
+  readonly element: HTMLElement;
+  setClip(clip: LoadedClip | null): void;
+  setFrame(frame: number): void;
+  /** A second pose drawn as a ghost, or null. */
+  setGhost(frame: number | null): void;
+  setOptions(o: Partial<FigureOptions>): void;
+  /** Frames rendered so far (for measuring playback). */
+  readonly renders: number;
+  destroy(): void;
+}
+
+export const SIDE_COLOURS = { left: '#ffb347', right: '#9d8cff', axial: '#e6e9ef' } as const;
+
+const BONE_RADIUS = 0.022;
+const JOINT_RADIUS = 0.03;
+
+interface Skeleton3D {
+  bones: InstancedMesh;
+  joints: InstancedMesh;
+  head: Mesh;
+}
+
+/**
+ * A floor grid of short segments (half-metre cells, a brighter line every metre). One long line
+ * per row, as GridHelper draws, vanishes in some renderers (SwiftShader) once an end lies
+ * behind the camera; short segments only lose the piece that does.
+ */
+function floorGrid(size: number, cx: number, cz: number): LineSegments {
+  const cell = 0.5;
+  const n = Math.round(size / cell);
+  const half = (n * cell) / 2;
+  const pos: number[] = [];
+  const col: number[] = [];
+  const major = new Color('#434957');
+  const minor = new Color('#2a2e37');
+  for (let a = 0; a <= n; a++) {
+    const c = a % 2 === 0 ? major : minor;
+    const u = -half + a * cell;
+    for (let b = 0; b < n; b++) {
+      const v0 = -half + b * cell;
+      const v1 = v0 + cell;
+      pos.push(cx + u, 0, cz + v0, cx + u, 0, cz + v1, cx + v0, 0, cz + u, cx + v1, 0, cz + u);
+      for (let k = 0; k < 4; k++) col.push(c.r, c.g, c.b);
+    }
+  }
+  const g = new BufferGeometry();
+  g.setAttribute('position', new Float32BufferAttribute(pos, 3));
+  g.setAttribute('color', new Float32BufferAttribute(col, 3));
+  return new LineSegments(g, new LineBasicMaterial({ vertexColors: true }));
+}
+
+/**
+ * Antialiased where a GPU draws; a software rasteriser (SwiftShader, llvmpipe: headless or
+ * blocklisted GPUs) spends most of a frame on multisampling, so there playback keeps 60 fps
+ * without it.
+ */
+function createRenderer(): WebGLRenderer {
+  const r = new WebGLRenderer({ antialias: true });
+  const gl = r.getContext();
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
+  if (!/swiftshader|llvmpipe|softpipe|software/i.test(name)) return r;
+  r.dispose();
+  r.forceContextLoss();
+  return new WebGLRenderer({ antialias: false });
+}
+
+export function mountFigure(container: HTMLElement): StickFigure {
+  const root = document.createElement('div');
+  root.className = 'figure';
+  root.setAttribute('data-testid', 'figure');
+  root.setAttribute('role', 'img');
+  root.setAttribute('aria-label', 'Stick figure');
+  container.appendChild(root);
+
+  let renderer: WebGLRenderer | null = null;
+  try {
+    renderer = createRenderer();
+  } catch (err) {
+    root.innerHTML = `<p class="figure-fallback">The 3D view needs WebGL, which this browser did not give (${(err as Error).message}). Everything else works.</p>`;
+  }
+  const scene = new Scene();
+  scene.background = new Color('#15171c');
+  // The floor fades out instead of ending at a hard edge.
+  scene.fog = new Fog('#15171c', 9, 30);
+  const camera = new PerspectiveCamera(38, 1.5, 0.05, 200);
+  camera.position.set(2.6, 1.7, 3.6);
+  scene.add(new HemisphereLight('#dfe6ff', '#30343d', 1.6));
+  scene.add(new AmbientLight('#ffffff', 0.35));
+  const sun = new DirectionalLight('#ffffff', 1.6);
+  sun.position.set(3, 6, 4);
+  scene.add(sun);
+  let grid = floorGrid(12, 0, 0);
+  scene.add(grid);
+
+  const controls = renderer ? new OrbitControls(camera, renderer.domElement) : null;
+  if (renderer) {
+    renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+    root.appendChild(renderer.domElement);
+    renderer.domElement.setAttribute('aria-label', 'Stick figure: drag to orbit, wheel to zoom');
+    renderer.domElement.tabIndex = -1;
+  }
+  controls?.target.set(0, 0.9, 0);
+  if (controls) {
+    controls.enableDamping = false;
+    controls.addEventListener('change', () => requestRender());
+  }
+
+  const boneGeom = new CylinderGeometry(1, 1, 1, 10, 1);
+  const jointGeom = new SphereGeometry(1, 12, 8);
+  const solid = new MeshLambertMaterial({ color: '#ffffff' });
+  const ghostMat = new MeshLambertMaterial({ color: '#ffffff', transparent: true, opacity: 0.3, depthWrite: false });
+  const mirrorMat = new MeshBasicMaterial({ color: '#7ee0c3', transparent: true, opacity: 0.28, depthWrite: false });
+
+  let clip: LoadedClip | null = null;
+  let frame = 0;
+  let ghostFrame: number | null = null;
+  const opts: FigureOptions = { mirror: false, trail: true, follow: true };
+  let main: Skeleton3D | null = null;
+  let ghost: Skeleton3D | null = null;
+  let mirror: Skeleton3D | null = null;
+  let trail: Line | null = null;
+  let boneList: Array<[number, number]> = [];
+  let headBone = -1;
+  let lastRoot: Vector3 | null = null;
+  let queued = false;
+  let renders = 0;
+  const mirrorBuf = { p: new Float32Array(0) };
+  const sizeBuf = new Vector2();
+
+  function makeSkeleton(material: MeshLambertMaterial | MeshBasicMaterial, coloured: boolean): Skeleton3D {
+    const c = clip!;
+    const bones = new InstancedMesh(boneGeom, material, Math.max(1, boneList.length));
+    const joints = new InstancedMesh(jointGeom, material, c.clip.joints.length);
+    const col = new Color();
+    boneList.forEach(([, child], k) => {
+      const side = c.clip.joints[child]!.side;
+      col.set(coloured ? SIDE_COLOURS[side] : '#cfd6e4');
+      bones.setColorAt(k, col);
+    });
+    c.clip.joints.forEach((j, k) => {
+      col.set(coloured ? SIDE_COLOURS[j.side] : '#cfd6e4');
+      joints.setColorAt(k, col);
+    });
+    const head = new Mesh(jointGeom, material);
+    head.visible = headBone >= 0;
+    scene.add(bones, joints, head);
+    return { bones, joints, head };
+  }
+
+  function dropSkeleton(s: Skeleton3D | null): void {
+    if (!s) return;
+    scene.remove(s.bones, s.joints, s.head);
+    s.bones.dispose();
+    s.joints.dispose();
+  }
+
+  const m = new Matrix4();
+  const q = new Quaternion();
+  const up = new Vector3(0, 1, 0);
+  const a = new Vector3();
+  const b = new Vector3();
+  const d = new Vector3();
+  const scl = new Vector3();
+
+  /** Poses a skeleton from positions p (joints × 3) starting at offset o. */
+  function pose(s: Skeleton3D, p: Float32Array, o: number): void {
+    boneList.forEach(([parent, child], k) => {
+      a.set(p[o + parent * 3]!, p[o + parent * 3 + 1]!, p[o + parent * 3 + 2]!);
+      b.set(p[o + child * 3]!, p[o + child * 3 + 1]!, p[o + child * 3 + 2]!);
+      d.subVectors(b, a);
+      const len = d.length();
+      q.setFromUnitVectors(up, len > 1e-9 ? d.multiplyScalar(1 / len) : up);
+      scl.set(BONE_RADIUS, len, BONE_RADIUS);
+      m.compose(a.add(b).multiplyScalar(0.5), q, scl);
+      s.bones.setMatrixAt(k, m);
+    });
+    s.bones.instanceMatrix.needsUpdate = true;
+    const nj = clip!.clip.joints.length;
+    scl.setScalar(JOINT_RADIUS);
+    q.identity();
+    for (let j = 0; j < nj; j++) {
+      a.set(p[o + j * 3]!, p[o + j * 3 + 1]!, p[o + j * 3 + 2]!);
+      m.compose(a, q, scl);
+      s.joints.setMatrixAt(j, m);
+    }
+    s.joints.instanceMatrix.needsUpdate = true;
+    if (headBone >= 0) {
+      const [parent, child] = boneList[headBone]!;
+      a.set(p[o + parent * 3]!, p[o + parent * 3 + 1]!, p[o + parent * 3 + 2]!);
+      b.set(p[o + child * 3]!, p[o + child * 3 + 1]!, p[o + child * 3 + 2]!);
+      s.head.position.copy(a.add(b).multiplyScalar(0.5));
+      s.head.scale.setScalar(Math.max(0.07, a.distanceTo(b) * 0.5 + 0.04));
+    }
+  }
+
+  /**
+   * The mirror pose at frame f: each joint takes its twin's position reflected in the body's
+   * sagittal plane (through the root, along the heading).
+   */
+  function mirrorPositions(f: number): Float32Array {
+    const c = clip!;
+    const nj = c.clip.joints.length;
+    if (mirrorBuf.p.length !== nj * 3) mirrorBuf.p = new Float32Array(nj * 3);
+    const out = mirrorBuf.p;
+    const P = c.positions;
+    const o = f * nj * 3;
+    const rx = P[o]!;
+    const rz = P[o + 2]!;
+    // Body x axis (left-right) in the world: the rest x axis turned by the heading about +y.
+    const hd = c.state.heading[f] ?? 0;
+    const ux = Math.cos(hd);
+    const uz = -Math.sin(hd);
+    for (let j = 0; j < nj; j++) {
+      const t = c.clip.joints[j]!.twin;
+      const px = P[o + t * 3]! - rx;
+      const py = P[o + t * 3 + 1]!;
+      const pz = P[o + t * 3 + 2]! - rz;
+      const along = px * ux + pz * uz;
+      out[j * 3] = rx + px - 2 * along * ux;
+      out[j * 3 + 1] = py;
+      out[j * 3 + 2] = rz + pz - 2 * along * uz;
+    }
+    return out;
+  }
+
+  function buildTrail(): void {
+    if (trail) { scene.remove(trail); trail.geometry.dispose(); trail = null; }
+    if (!clip) return;
+    const n = clip.nFrames;
+    const pts = new Float32Array(n * 3);
+    const xz = clip.state.rootXZ;
+    for (let f = 0; f < n; f++) {
+      pts[f * 3] = xz[f * 2]!;
+      pts[f * 3 + 1] = 0.004;
+      pts[f * 3 + 2] = xz[f * 2 + 1]!;
+    }
+    const g = new BufferGeometry();
+    g.setAttribute('position', new Float32BufferAttribute(pts, 3));
+    trail = new Line(g, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.8 }));
+    trail.visible = opts.trail;
+    scene.add(trail);
+  }
+
+  function requestRender(): void {
+    if (queued) return;
+    queued = true;
+    requestAnimationFrame(render);
+  }
+
+  function render(): void {
+    queued = false;
+    if (!renderer) return;
+    const t0 = performance.now();
+    const w = Math.max(1, root.clientWidth);
+    const h = Math.max(1, root.clientHeight);
+    const size = renderer.getSize(sizeBuf);
+    if (size.x !== w || size.y !== h) {
+      renderer.setSize(w, h, false);
+      renderer.domElement.style.width = '100%';
+      renderer.domElement.style.height = '100%';
+      camera.aspect = w / h;
+      camera.updateProjectionMatrix();
+    }
+    if (clip && main) {
+      const nj = clip.clip.joints.length;
+      const f = Math.max(0, Math.min(clip.nFrames - 1, frame));
+      const P = clip.positions;
+      pose(main, P, f * nj * 3);
+      if (opts.follow && controls) {
+        const r = new Vector3(P[f * nj * 3]!, 0, P[f * nj * 3 + 2]!);
+        if (lastRoot) {
+          const delta = r.clone().sub(lastRoot);
+          camera.position.add(delta);
+          controls.target.add(delta);
+        }
+        lastRoot = r;
+        controls.update();
+      }
+      const showGhost = ghostFrame !== null && ghostFrame !== f;
+      if (ghost) {
+        ghost.bones.visible = ghost.joints.visible = showGhost;
+        ghost.head.visible = showGhost && headBone >= 0;
+        if (showGhost) pose(ghost, P, Math.max(0, Math.min(clip.nFrames - 1, ghostFrame!)) * nj * 3);
+      }
+      if (mirror) {
+        mirror.bones.visible = mirror.joints.visible = opts.mirror;
+        mirror.head.visible = opts.mirror && headBone >= 0;
+        if (opts.mirror) pose(mirror, mirrorPositions(f), 0);
+      }
+      if (trail) trail.visible = opts.trail;
+      root.dataset.frame = String(f);
+      if (showGhost) root.dataset.ghostFrame = String(ghostFrame); else delete root.dataset.ghostFrame;
+    }
+    renderer.render(scene, camera);
+    renders++;
+    root.dataset.renders = String(renders);
+    root.dataset.renderMs = (performance.now() - t0).toFixed(2);
+  }
+
+  function setClip(next: LoadedClip | null): void {
+    dropSkeleton(main); dropSkeleton(ghost); dropSkeleton(mirror);
+    main = ghost = mirror = null;
+    clip = next;
+    lastRoot = null;
+    if (!next) { buildTrail(); requestRender(); return; }
+    const joints = next.clip.joints;
+    boneList = [];
+    headBone = -1;
+    joints.forEach((j, k) => {
+      if (j.parent < 0) return;
+      const s = j.segment;
+      if (Math.hypot(s[0], s[1], s[2]) * next.clip.metresPerUnit < 1e-4) return;
+      if (j.canonical === 'head') headBone = boneList.length;
+      boneList.push([j.parent, k]);
+    });
+    main = makeSkeleton(solid, true);
+    ghost = makeSkeleton(ghostMat, false);
+    mirror = makeSkeleton(mirrorMat as unknown as MeshLambertMaterial, false);
+    // A floor under the whole trail, with room around it for the camera's view.
+    const xz = next.state.rootXZ;
+    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+    for (let f = 0; f < next.nFrames; f++) {
+      x0 = Math.min(x0, xz[f * 2]!); x1 = Math.max(x1, xz[f * 2]!);
+      z0 = Math.min(z0, xz[f * 2 + 1]!); z1 = Math.max(z1, xz[f * 2 + 1]!);
+    }
+    scene.remove(grid);
+    grid.geometry.dispose();
+    const span = Math.max(10, Math.ceil(Math.max(x1 - x0, z1 - z0) + 10));
+    grid = floorGrid(span, Math.round((x0 + x1) / 2), Math.round((z0 + z1) / 2));
+    scene.add(grid);
+    const nj = joints.length;
+    const P = next.positions;
+    const r = new Vector3(P[0]!, 0, P[2]!);
+    let minY = Infinity;
+    let maxY = -Infinity;
+    for (let j = 0; j < nj; j++) { minY = Math.min(minY, P[j * 3 + 1]!); maxY = Math.max(maxY, P[j * 3 + 1]!); }
+    const height = Number.isFinite(maxY - minY) ? Math.max(0.5, maxY - minY) : 1.7;
+    const facing = next.state.heading[0] ?? 0;
+    // Three-quarter view from the front (+z is forward in CMU data).
+    const dist = height * 2.3;
+    camera.position.set(r.x + dist * Math.sin(facing + 0.6), height * 1.2, r.z + dist * Math.cos(facing + 0.6));
+    controls?.target.set(r.x, height * 0.45, r.z);
+    controls?.update();
+    lastRoot = r;
+    frame = 0;
+    ghostFrame = null;
+    buildTrail();
+    requestRender();
+  }
+
+  const resize = new ResizeObserver(() => requestRender());
+  resize.observe(root);
+
+  return {
+    element: root,
+    setClip,
+    setFrame(f) {
+      if (f === frame) return;
+      frame = f;
+      requestRender();
+    },
+    setGhost(f) {
+      if (f === ghostFrame) return;
+      ghostFrame = f;
+      requestRender();
+    },
+    setOptions(o) {
+      Object.assign(opts, o);
+      if (o.follow === true && clip) lastRoot = null;
+      requestRender();
+    },
+    get renders() { return renders; },
+    destroy() {
+      resize.disconnect();
+      controls?.dispose();
+      renderer?.dispose();
+      root.remove();
+    },
+  };
+}

@@ -1,0 +1,891 @@
+/**
+ * The Z/Z* triangle (MATH.md §5): d3 axes over a canvas, rotated 45° with the identity axis at
+ * the bottom and time to the right. Generic over where the values come from:
+ *
+ *   const view = mountTriangle(container, { title: 'Z/Z* plot' });
+ *   view.setSource({
+ *     n: 1316, fps: 120, kind: 'distance', label: '135_04',
+ *     tile: (req, signal) => pool.compute(req, { signal }).then((r) => ({ a: r.D, b: r.Dstar, rows: r.rows, cols: r.cols })),
+ *   });
+ *   view.on('hover', (h) => …);     // { i, j, z, zStar, a, b } | null
+ *   view.on('pick', ({ i, j }) => …);  // a click on a cell
+ *   view.setCursor(frame);
+ *
+ * kind 'distance': a = D, b = D* in [0, 1]; shown as Z = exp(−βD) with β from the θ½ control
+ * (auto by default), applied at draw time: changing it never asks the source again.
+ * kind 'similarity': a = Z, b = Z* already in [0, 1] (body images, chapter 4); no β.
+ *
+ * Only what is visible is computed, at screen resolution: an overview of the whole triangle
+ * first, then, when zoomed, the visible window tile by tile (nearest the middle first) down to
+ * single frames. Requests that leave the screen are cancelled.
+ */
+import { axisBottom, axisLeft, axisTop, scaleLinear, select, type Selection } from 'd3';
+import type { TileRequest } from '../similarity/tile';
+import { encodeNpy } from '../similarity/npy';
+import { autoThetaHalf, betaFromThetaHalf, medianUpper } from '../similarity/sensitivity';
+import { ColourLut, colourValues, legendColour, type Channels, type SourceKind } from './colour';
+import {
+  cellAt, centreOn, clampViewport, fitViewport, pairTransform, panBy, resizeViewport, toScreen, visibleRange,
+  zoomAt, type Viewport,
+} from './triangleGeometry';
+import { allTiles, overviewStep, targetStep, tileKey, tileRequest, visibleTiles, TILE, type TileKey } from './tiles';
+import { downloadBlob } from './download';
+
+export interface TileValues { a: Float32Array; b: Float32Array; rows: number; cols: number }
+
+export interface TriangleSource {
+  /** Number of frames. */
+  n: number;
+  /** Frames per second, for the time axes. */
+  fps: number;
+  kind: SourceKind;
+  /** Names the exports and the plot's description, e.g. the clip's file name. */
+  label?: string;
+  /** Values of a rectangle of pairs, row-major rows × cols (see TileRequest). Reject on abort. */
+  tile(req: TileRequest, signal: AbortSignal): Promise<TileValues>;
+}
+
+export interface TriangleOptions {
+  /** Heading shown over the toolbar (omit for none). */
+  title?: string;
+  /** Show the colour legend (default true). */
+  legend?: boolean;
+  /** Plot height as a fraction of its width (default ½, the triangle's own shape). */
+  aspect?: number;
+  /** Cap on the plot height in CSS pixels (default none). */
+  maxHeight?: number;
+}
+
+export interface HoverInfo {
+  i: number;
+  j: number;
+  /** Raw values at (i, j): D and D* (or Z and Z*). NaN until known. */
+  a: number;
+  b: number;
+  z: number;
+  zStar: number;
+}
+
+export interface TriangleEvents {
+  hover: HoverInfo | null;
+  pick: { i: number; j: number };
+  /** The time window on screen, frames [from, to), and the viewport. */
+  view: { from: number; to: number; viewport: Viewport };
+  /** The whole triangle has been computed at screen resolution. */
+  ready: { ms: number; n: number };
+  /** Fraction of the overview computed. */
+  progress: number;
+  /** θ½ in use (degrees) and whether it came from the auto rule. */
+  theta: { degrees: number; auto: boolean };
+  error: Error;
+}
+
+export interface TriangleView {
+  readonly element: HTMLElement;
+  setSource(source: TriangleSource | null): void;
+  /** The time cursor (a frame), drawn as the V of the cells that involve it. */
+  setCursor(frame: number | null): void;
+  /** A highlighted span [from, to): its own sub-triangle is outlined. */
+  setSelection(sel: { from: number; to: number } | null): void;
+  /** An externally hovered pair (e.g. from another view), or null. */
+  setHover(cell: { i: number; j: number } | null): void;
+  setChannels(c: Channels): void;
+  /** θ½ in degrees, or 'auto' (the median rule, MATH.md §4). */
+  setThetaHalf(t: number | 'auto'): void;
+  zoomBy(factor: number): void;
+  resetZoom(): void;
+  /** Shows frames [from, to) across the plot. */
+  showRange(from: number, to: number): void;
+  exportPng(): Promise<void>;
+  exportNpy(): Promise<void>;
+  on<K extends keyof TriangleEvents>(event: K, fn: (e: TriangleEvents[K]) => void): () => void;
+  destroy(): void;
+}
+
+/** Tiles kept beyond the overview (each ~190 KB with its bitmap). */
+const CACHE_LIMIT = 360;
+/** Requests queued at once; the pool runs one at a time, so two keep it busy. */
+const MAX_IN_FLIGHT = 2;
+/** Tiles fetched in one request at most. */
+const MAX_RUN = 12;
+
+interface InFlight { ctl: AbortController; ids: string[] }
+/** Space around the plot for the axes; the speed track uses the same left and right. */
+export const PLOT_MARGIN = { left: 46, right: 12, top: 24, bottom: 36 };
+const MARGIN = PLOT_MARGIN;
+
+interface CachedTile {
+  key: TileKey;
+  req: TileRequest;
+  rows: number;
+  cols: number;
+  a: Float32Array;
+  b: Float32Array;
+  canvas: HTMLCanvasElement;
+  colourVersion: number;
+  used: number;
+}
+
+let uid = 0;
+
+export function mountTriangle(container: HTMLElement, options: TriangleOptions = {}): TriangleView {
+  const id = `tri${++uid}`;
+  const aspect = options.aspect ?? 0.5;
+  const root = document.createElement('div');
+  root.className = 'tri';
+  root.innerHTML = `
+    ${options.title ? `<h2 class="panel-title">${options.title}</h2>` : ''}
+    <div class="tri-toolbar" role="toolbar" aria-label="Plot controls">
+      <div class="seg" role="radiogroup" aria-label="Channels">
+        <label><input type="radio" name="${id}-ch" value="Z" data-testid="channel-z"><span>Z</span></label>
+        <label><input type="radio" name="${id}-ch" value="Zstar" data-testid="channel-zstar"><span>Z*</span></label>
+        <label><input type="radio" name="${id}-ch" value="both" data-testid="channel-both" checked><span>both</span></label>
+      </div>
+      <div class="theta">
+        <label for="${id}-theta" title="The joint-angle difference at which Z = ½">θ½</label>
+        <input id="${id}-theta" type="range" min="1" max="60" step="0.5" value="15" data-testid="theta">
+        <output for="${id}-theta" data-testid="theta-value">15°</output>
+        <label class="check"><input type="checkbox" data-testid="theta-auto" checked> auto</label>
+      </div>
+      <div class="zoom" role="group" aria-label="Zoom">
+        <button type="button" data-act="in" data-testid="zoom-in" aria-label="Zoom in" title="Zoom in (+)">+</button>
+        <button type="button" data-act="out" data-testid="zoom-out" aria-label="Zoom out" title="Zoom out (−)">−</button>
+        <button type="button" data-act="reset" data-testid="zoom-reset" title="Whole clip (0)">fit</button>
+      </div>
+      <div class="export" role="group" aria-label="Export">
+        <button type="button" data-act="png" data-testid="export-png" title="The plot as shown, as PNG">PNG</button>
+        <button type="button" data-act="npy" data-testid="export-npy" title="D and D* of the visible range, as NumPy .npy">NPY</button>
+      </div>
+    </div>
+    <div class="tri-body">
+      <div class="tri-plot" tabindex="0" role="img" data-testid="triangle" aria-roledescription="similarity plot">
+        <canvas class="tri-canvas" data-testid="triangle-canvas"></canvas>
+        <svg class="tri-overlay" aria-hidden="true"></svg>
+        <svg class="tri-overlay tri-marks" aria-hidden="true"></svg>
+      </div>
+      <div class="tri-side">
+        <div class="tri-readout" data-testid="hover-readout" aria-live="polite"></div>
+        <figure class="tri-legend" aria-label="Colour legend">
+          <canvas width="96" height="96"></canvas>
+          <figcaption>→ Z (red) &nbsp; ↑ Z* (cyan)</figcaption>
+          <ul class="lg-keys">
+            <li><i style="background:#fff"></i>both: repeated and mirrored</li>
+            <li><i style="background:#f00"></i>Z: a pose repeated</li>
+            <li><i style="background:#0ff"></i>Z*: a mirrored pose</li>
+            <li><i style="background:#000"></i>neither</li>
+          </ul>
+        </figure>
+      </div>
+    </div>`;
+  container.appendChild(root);
+
+  const plot = root.querySelector<HTMLDivElement>('.tri-plot')!;
+  const canvas = root.querySelector<HTMLCanvasElement>('.tri-canvas')!;
+  const ctx = canvas.getContext('2d', { alpha: false })!;
+  // Axes and the marks that move every frame (cursor, hover) are separate layers, so playback
+  // repaints a few lines, not the axes.
+  const svg = select(root.querySelector<SVGSVGElement>('.tri-overlay')!);
+  const marksSvg = select(root.querySelector<SVGSVGElement>('.tri-marks')!);
+  const readout = root.querySelector<HTMLDivElement>('.tri-readout')!;
+  const thetaInput = root.querySelector<HTMLInputElement>('[data-testid="theta"]')!;
+  const thetaOut = root.querySelector<HTMLOutputElement>('[data-testid="theta-value"]')!;
+  const thetaAuto = root.querySelector<HTMLInputElement>('[data-testid="theta-auto"]')!;
+  const legendCanvas = root.querySelector<HTMLCanvasElement>('.tri-legend canvas')!;
+  if (options.legend === false) root.querySelector<HTMLElement>('.tri-legend')!.hidden = true;
+
+  const gAxisTop = svg.append('g').attr('class', 'axis axis-frames');
+  const gAxisBottom = svg.append('g').attr('class', 'axis axis-seconds');
+  const gAxisLeft = svg.append('g').attr('class', 'axis axis-lag');
+  const labels = svg.append('g').attr('class', 'axis-labels');
+  labels.append('text').attr('class', 'lbl-bottom').text('time (s)');
+  labels.append('text').attr('class', 'lbl-top').text('frame');
+  labels.append('text').attr('class', 'lbl-left').text('lag (s)');
+  const clipRect = marksSvg.append('defs').append('clipPath').attr('id', `${id}-clip`).append('rect');
+  // The outline lives in the overlay so the canvas holds plot values only (read back by tests).
+  const outline = svg.append('g').attr('class', 'marks').attr('clip-path', `url(#${id}-clip)`).append('path').attr('class', 'outline');
+  const marks = marksSvg.append('g').attr('class', 'marks').attr('clip-path', `url(#${id}-clip)`);
+  const selectionPath = marks.append('path').attr('class', 'selection');
+  const cursorPath = marks.append('path').attr('class', 'cursor');
+  const cursorHead = marksSvg.append('g').attr('class', 'marks').append('path').attr('class', 'cursor-head');
+  const hoverPath = marks.append('path').attr('class', 'hover');
+  const hoverDot = marks.append('circle').attr('class', 'hover-dot').attr('r', 3.5);
+
+  // ---- state
+  let source: TriangleSource | null = null;
+  let generation = 0;
+  let vp: Viewport = { width: 100, height: 50, x0: 0, y0: 0, k: 1 };
+  let dpr = Math.max(1, Math.min(3, window.devicePixelRatio || 1));
+  let ovStep = 1;
+  let channels: Channels = 'both';
+  let thetaMode: number | 'auto' = 'auto';
+  let thetaAutoValue: number | null = null;
+  let lut = new ColourLut('distance', betaFromThetaHalf(15));
+  let colourVersion = 0;
+  let cursor: number | null = null;
+  let selection: { from: number; to: number } | null = null;
+  let hover: { i: number; j: number } | null = null;
+  let hoverValues: { a: number; b: number; exact: boolean } | null = null;
+  let hoverAbort: AbortController | null = null;
+  const cache = new Map<string, CachedTile>();
+  /** Requests on their way, by the id of each tile they will fill. */
+  const inFlight = new Map<string, InFlight>();
+  let probing = false;
+  let probeAbort: AbortController | null = null;
+  let overview: TileKey[] = [];
+  let overviewIds = new Set<string>();
+  let overviewLeft = 0;
+  let overviewStart = 0;
+  let ready = false;
+  let useClock = 0;
+  let drawQueued = false;
+  const listeners: { [K in keyof TriangleEvents]?: Set<(e: TriangleEvents[K]) => void> } = {};
+
+  function emit<K extends keyof TriangleEvents>(event: K, e: TriangleEvents[K]): void {
+    for (const fn of listeners[event] ?? []) (fn as (e: TriangleEvents[K]) => void)(e);
+  }
+
+  // ---- colour
+  function currentTheta(): number {
+    return thetaMode === 'auto' ? (thetaAutoValue ?? 15) : thetaMode;
+  }
+  function rebuildLut(): void {
+    const kind = source?.kind ?? 'distance';
+    lut = new ColourLut(kind, kind === 'distance' ? betaFromThetaHalf(currentTheta()) : 0);
+    colourVersion++;
+    const t = currentTheta();
+    thetaInput.value = String(t);
+    thetaOut.textContent = `${t.toFixed(1)}°`;
+    const isDistance = kind === 'distance';
+    thetaInput.disabled = !isDistance || thetaMode === 'auto';
+    thetaAuto.disabled = !isDistance;
+    root.classList.toggle('is-similarity', !isDistance);
+    drawLegend();
+    requestDraw();
+    updateReadout();
+  }
+
+  function drawLegend(): void {
+    const g = legendCanvas.getContext('2d');
+    if (!g) return;
+    const size = legendCanvas.width;
+    const img = g.createImageData(size, size);
+    for (let y = 0; y < size; y++) {
+      for (let x = 0; x < size; x++) {
+        const [r, gg, b] = legendColour(x / (size - 1), 1 - y / (size - 1), channels);
+        const o = (y * size + x) * 4;
+        img.data[o] = r; img.data[o + 1] = gg; img.data[o + 2] = b; img.data[o + 3] = 255;
+      }
+    }
+    g.putImageData(img, 0, 0);
+  }
+
+  function tileCanvas(t: CachedTile): HTMLCanvasElement {
+    if (t.colourVersion !== colourVersion) {
+      const g = t.canvas.getContext('2d')!;
+      const img = g.createImageData(t.cols, t.rows);
+      colourValues(t.a, t.b, t.rows * t.cols, lut, channels, new Uint32Array(img.data.buffer));
+      g.putImageData(img, 0, 0);
+      t.colourVersion = colourVersion;
+    }
+    return t.canvas;
+  }
+
+  // ---- layout
+  function layout(): void {
+    const box = plot.getBoundingClientRect();
+    const outer = Math.max(120, Math.floor(box.width));
+    const w = Math.max(60, outer - MARGIN.left - MARGIN.right);
+    let h = Math.round(w * aspect);
+    if (options.maxHeight) h = Math.min(h, options.maxHeight);
+    h = Math.max(40, h);
+    dpr = Math.max(1, Math.min(3, window.devicePixelRatio || 1));
+    plot.style.height = `${h + MARGIN.top + MARGIN.bottom}px`;
+    canvas.style.left = `${MARGIN.left}px`;
+    canvas.style.top = `${MARGIN.top}px`;
+    canvas.style.width = `${w}px`;
+    canvas.style.height = `${h}px`;
+    canvas.width = Math.round(w * dpr);
+    canvas.height = Math.round(h * dpr);
+    svg.attr('width', outer).attr('height', h + MARGIN.top + MARGIN.bottom);
+    marksSvg.attr('width', outer).attr('height', h + MARGIN.top + MARGIN.bottom);
+    clipRect.attr('x', MARGIN.left).attr('y', MARGIN.top).attr('width', w).attr('height', h);
+    if (source) {
+      vp = resizeViewport(vp, w, h, source.n);
+      const s = overviewStep(source.n, w, h, dpr);
+      if (s !== ovStep) { ovStep = s; startOverview(false); }
+    } else {
+      vp = { ...vp, width: w, height: h };
+    }
+    requestDraw();
+    schedule();
+  }
+
+  // ---- computing
+  function touch(t: CachedTile): void { t.used = ++useClock; }
+
+  function evict(): void {
+    if (cache.size <= CACHE_LIMIT + overview.length) return;
+    const pinned = new Set(overview.map((t) => t.id));
+    const candidates = [...cache.values()].filter((t) => !pinned.has(t.key.id)).sort((p, q) => p.used - q.used);
+    const excess = cache.size - CACHE_LIMIT - overview.length;
+    for (let k = 0; k < excess && k < candidates.length; k++) cache.delete(candidates[k]!.key.id);
+  }
+
+  function abortAll(): void {
+    for (const g of inFlight.values()) g.ctl.abort();
+    inFlight.clear();
+  }
+
+  function startOverview(resetView: boolean): void {
+    if (!source) return;
+    abortAll();
+    if (resetView) vp = fitViewport(source.n, vp.width, vp.height);
+    overview = allTiles(source.n, ovStep);
+    overviewIds = new Set(overview.map((t) => t.id));
+    overviewLeft = overview.filter((t) => !cache.has(t.id)).length;
+    ready = overviewLeft === 0;
+  }
+
+  async function probeTheta(src: TriangleSource, gen: number): Promise<void> {
+    // The median of D over i < j from a uniform grid of pairs: enough for a robust statistic.
+    const step = Math.max(1, Math.ceil(src.n / 256));
+    const ctl = new AbortController();
+    probeAbort = ctl;
+    probing = true;
+    try {
+      const r = await src.tile({ i0: 0, i1: src.n, j0: 0, j1: src.n, step }, ctl.signal);
+      if (gen !== generation) return;
+      thetaAutoValue = autoThetaHalf(medianUpper(r.a, r.rows));
+      emit('theta', { degrees: currentTheta(), auto: thetaMode === 'auto' });
+      rebuildLut();
+    } catch (err) {
+      if (gen === generation && !ctl.signal.aborted) emit('error', err as Error);
+      thetaAutoValue = 15;
+    } finally {
+      if (probeAbort === ctl) { probing = false; probeAbort = null; }
+    }
+  }
+
+  function wantedTiles(): TileKey[] {
+    if (!source) return [];
+    const out: TileKey[] = [];
+    for (const t of overview) if (!cache.has(t.id)) out.push(t);
+    const step = targetStep(vp, dpr, ovStep);
+    if (step < ovStep) for (const t of visibleTiles(vp, source.n, step)) if (!cache.has(t.id)) out.push(t);
+    return out;
+  }
+
+  function schedule(): void {
+    const src = source;
+    if (!src || (src.kind === 'distance' && thetaAutoValue === null && probing)) return;
+    const wanted = wantedTiles();
+    const wantedIds = new Set(wanted.map((t) => t.id));
+    // Cancel what left the screen (superseded by a newer view).
+    for (const g of new Set(inFlight.values())) {
+      if (!g.ids.some((tid) => wantedIds.has(tid))) {
+        g.ctl.abort();
+        for (const tid of g.ids) if (inFlight.get(tid) === g) inFlight.delete(tid);
+      }
+    }
+    const groups = new Set(inFlight.values()).size;
+    let free = MAX_IN_FLIGHT - groups;
+    for (const t of wanted) {
+      if (free <= 0) break;
+      if (inFlight.has(t.id)) continue;
+      fetchGroup(src, rowRun(t, wantedIds));
+      free--;
+    }
+    plot.dataset.pending = String(wanted.length);
+    plot.dataset.step = String(targetStep(vp, dpr, ovStep));
+    plot.dataset.complete = String(wanted.length === 0 && ready);
+  }
+
+  /**
+   * The wanted tiles of t's row contiguous with it, as one request: fewer round trips to the
+   * workers, and a band of rows is what the kernel is fastest at.
+   */
+  function rowRun(t: TileKey, wanted: Set<string>): TileKey[] {
+    const free = (b: number) => {
+      const id = `${t.step}:${t.a}:${b}`;
+      return wanted.has(id) && !inFlight.has(id) && !cache.has(id);
+    };
+    let b0 = t.b;
+    let b1 = t.b;
+    while (b1 - b0 + 1 < MAX_RUN && free(b1 + 1)) b1++;
+    while (b1 - b0 + 1 < MAX_RUN && b0 - 1 >= t.a && free(b0 - 1)) b0--;
+    const run: TileKey[] = [];
+    for (let b = b0; b <= b1; b++) run.push(tileKey(t.step, t.a, b));
+    return run;
+  }
+
+  function fetchGroup(src: TriangleSource, run: TileKey[]): void {
+    const gen = generation;
+    const group: InFlight = { ctl: new AbortController(), ids: run.map((t) => t.id) };
+    for (const id of group.ids) inFlight.set(id, group);
+    const first = tileRequest(run[0]!, src.n);
+    const last = tileRequest(run[run.length - 1]!, src.n);
+    const req: TileRequest = { i0: first.i0, i1: first.i1, j0: first.j0, j1: last.j1, step: first.step };
+    src.tile(req, group.ctl.signal).then((r) => {
+      if (gen !== generation || group.ctl.signal.aborted) return;
+      for (const id of group.ids) if (inFlight.get(id) === group) inFlight.delete(id);
+      const step = first.step ?? 1;
+      for (const t of run) {
+        const tr = tileRequest(t, src.n);
+        const c0 = (tr.j0 - req.j0) / step;
+        const cols = Math.ceil((tr.j1 - tr.j0) / step);
+        const rows = r.rows;
+        const a = new Float32Array(rows * cols);
+        const b = new Float32Array(rows * cols);
+        for (let row = 0; row < rows; row++) {
+          a.set(r.a.subarray(row * r.cols + c0, row * r.cols + c0 + cols), row * cols);
+          b.set(r.b.subarray(row * r.cols + c0, row * r.cols + c0 + cols), row * cols);
+        }
+        addTile(t, tr, rows, cols, a, b, src);
+      }
+      evict();
+      requestDraw();
+      schedule();
+    }, (err: unknown) => {
+      for (const id of group.ids) if (inFlight.get(id) === group) inFlight.delete(id);
+      if (gen !== generation || group.ctl.signal.aborted) return;
+      emit('error', err instanceof Error ? err : new Error(String(err)));
+    });
+  }
+
+  function addTile(t: TileKey, req: TileRequest, rows: number, cols: number, a: Float32Array, b: Float32Array, src: TriangleSource): void {
+    const c = document.createElement('canvas');
+    c.width = Math.max(1, cols);
+    c.height = Math.max(1, rows);
+    const entry: CachedTile = { key: t, req, rows, cols, a, b, canvas: c, colourVersion: -1, used: 0 };
+    touch(entry);
+    cache.set(t.id, entry);
+    if (!ready && t.step === ovStep && overviewIds.has(t.id)) {
+      overviewLeft--;
+      emit('progress', 1 - overviewLeft / Math.max(1, overview.length));
+      if (overviewLeft <= 0) {
+        ready = true;
+        requestDraw();
+        // The first complete picture is painted in the coming frame.
+        requestAnimationFrame(() => emit('ready', { ms: performance.now() - overviewStart, n: src.n }));
+      }
+    }
+  }
+
+  // ---- drawing
+  function requestDraw(): void {
+    if (drawQueued) return;
+    drawQueued = true;
+    requestAnimationFrame(() => { drawQueued = false; draw(); });
+  }
+
+  function trianglePath(g: CanvasRenderingContext2D, n: number): void {
+    const a = toScreen(vp, -0.5, 0);
+    const b = toScreen(vp, n - 0.5, 0);
+    const c = toScreen(vp, (n - 1) / 2, n / 2);
+    g.beginPath();
+    g.moveTo(a.px * dpr, a.py * dpr);
+    g.lineTo(b.px * dpr, b.py * dpr);
+    g.lineTo(c.px * dpr, c.py * dpr);
+    g.closePath();
+  }
+
+  function draw(): void {
+    const t0 = performance.now();
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.fillStyle = '#15171c';
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    if (source) {
+      const n = source.n;
+      ctx.save();
+      trianglePath(ctx, n);
+      ctx.fillStyle = '#2a2d35';
+      ctx.fill();
+      ctx.clip();
+      ctx.imageSmoothingEnabled = false;
+      ctx.setTransform(...pairTransform(vp, dpr));
+      const target = targetStep(vp, dpr, ovStep);
+      const levels = [ovStep];
+      if (target * 2 < ovStep) levels.push(target * 2);
+      if (target < ovStep) levels.push(target);
+      // Each tile is drawn about a device pixel larger than it is: edges of rotated images are
+      // antialiased, and without the overlap the seams between tiles show as faint lines.
+      const bleed = 1.2 / (vp.k * dpr);
+      for (const step of levels) {
+        const tiles = step === ovStep && visibleAll() ? overview : visibleTiles(vp, n, step);
+        for (const key of tiles) {
+          const t = cache.get(key.id);
+          if (!t) continue;
+          touch(t);
+          const r = t.req;
+          ctx.drawImage(tileCanvas(t), r.j0 - 0.5 - bleed / 2, r.i0 - 0.5 - bleed / 2, t.cols * step + bleed, t.rows * step + bleed);
+        }
+      }
+      ctx.restore();
+    }
+    drawAxes();
+    if (source) {
+      const n = source.n;
+      outline.attr('d', `M${pt(-0.5, 0)}L${pt(n - 0.5, 0)}L${pt((n - 1) / 2, n / 2)}Z`).attr('visibility', 'visible');
+    } else outline.attr('visibility', 'hidden');
+    drawMarks();
+    const ms = performance.now() - t0;
+    plot.dataset.drawMs = ms.toFixed(2);
+  }
+
+  /** Whether the view shows the whole triangle (then every overview tile is drawn). */
+  function visibleAll(): boolean {
+    return !!source && vp.x0 <= -0.5 && vp.x0 + vp.width / vp.k >= source.n - 0.5;
+  }
+
+  function drawAxes(): void {
+    const fps = source?.fps ?? 120;
+    const x1 = vp.x0 + vp.width / vp.k;
+    const seconds = scaleLinear().domain([vp.x0 / fps, x1 / fps]).range([0, vp.width]);
+    const frames = scaleLinear().domain([vp.x0, x1]).range([0, vp.width]);
+    const lag = scaleLinear().domain([(2 * vp.y0) / fps, (2 * (vp.y0 + vp.height / vp.k)) / fps]).range([vp.height, 0]);
+    const ticks = Math.max(2, Math.floor(vp.width / 90));
+    gAxisBottom.attr('transform', `translate(${MARGIN.left},${MARGIN.top + vp.height})`)
+      .call(axisBottom(seconds).ticks(ticks).tickSizeOuter(0));
+    gAxisTop.attr('transform', `translate(${MARGIN.left},${MARGIN.top})`)
+      .call(axisTop(frames).ticks(ticks).tickFormat((d) => Number.isInteger(+d) ? String(d) : '').tickSizeOuter(0));
+    gAxisLeft.attr('transform', `translate(${MARGIN.left},${MARGIN.top})`)
+      .call(axisLeft(lag).ticks(Math.max(2, Math.floor(vp.height / 60))).tickSizeOuter(0));
+    // Axis titles sit outside the tick labels: left of the frame and time axes, along the lag axis.
+    labels.select('.lbl-bottom').attr('x', MARGIN.left + vp.width).attr('y', MARGIN.top + vp.height + 32).attr('text-anchor', 'end');
+    labels.select('.lbl-top').attr('x', MARGIN.left - 8).attr('y', MARGIN.top - 9).attr('text-anchor', 'end');
+    labels.select('.lbl-left').attr('transform', `translate(11,${MARGIN.top + vp.height / 2}) rotate(-90)`).attr('text-anchor', 'middle');
+  }
+
+  function pt(x: number, h: number): string {
+    const p = toScreen(vp, x, h);
+    return `${(p.px + MARGIN.left).toFixed(1)},${(p.py + MARGIN.top).toFixed(1)}`;
+  }
+
+  function drawMarks(): void {
+    const n = source?.n ?? 0;
+    if (source && cursor !== null && cursor >= 0 && cursor < n) {
+      const c = cursor;
+      // Every cell that involves frame c: (c, j) up to the right, (i, c) up to the left.
+      cursorPath.attr('d', `M${pt(c / 2, c / 2)}L${pt(c, 0)}L${pt((c + n - 1) / 2, (n - 1 - c) / 2)}`).attr('visibility', 'visible');
+      const base = toScreen(vp, c, 0);
+      const bx = base.px + MARGIN.left;
+      const by = base.py + MARGIN.top;
+      cursorHead.attr('d', `M${bx},${by}l-6,9h12z`).attr('visibility', bx >= MARGIN.left && bx <= MARGIN.left + vp.width ? 'visible' : 'hidden');
+    } else {
+      cursorPath.attr('visibility', 'hidden');
+      cursorHead.attr('visibility', 'hidden');
+    }
+    if (source && selection && selection.to > selection.from) {
+      const a = Math.max(0, selection.from);
+      const b = Math.min(n, selection.to) - 1;
+      selectionPath.attr('d', `M${pt(a - 0.5, 0)}L${pt(b + 0.5, 0)}L${pt((a + b) / 2, (b - a + 1) / 2)}Z`).attr('visibility', 'visible');
+    } else selectionPath.attr('visibility', 'hidden');
+    if (source && hover) {
+      const { i, j } = hover;
+      hoverPath.attr('d', `M${pt(i, 0)}L${pt((i + j) / 2, (j - i) / 2)}L${pt(j, 0)}`).attr('visibility', 'visible');
+      const p = toScreen(vp, (i + j) / 2, (j - i) / 2);
+      hoverDot.attr('cx', p.px + MARGIN.left).attr('cy', p.py + MARGIN.top).attr('visibility', 'visible');
+    } else {
+      hoverPath.attr('visibility', 'hidden');
+      hoverDot.attr('visibility', 'hidden');
+    }
+  }
+
+  // ---- hover read-out
+  function lookup(i: number, j: number): { a: number; b: number; exact: boolean } | null {
+    // The finest cached tile holding (i, j).
+    let best: CachedTile | null = null;
+    for (let s = 1; s <= ovStep; s *= 2) {
+      const span = TILE * s;
+      const t = cache.get(`${s}:${Math.floor(i / span)}:${Math.floor(j / span)}`);
+      if (t) { best = t; break; }
+    }
+    if (!best) return null;
+    const s = best.key.step;
+    const r = Math.min(best.rows - 1, Math.floor((i - best.req.i0) / s));
+    const c = Math.min(best.cols - 1, Math.floor((j - best.req.j0) / s));
+    return { a: best.a[r * best.cols + c]!, b: best.b[r * best.cols + c]!, exact: s === 1 };
+  }
+
+  function hoverInfo(): HoverInfo | null {
+    if (!hover) return null;
+    const a = hoverValues?.a ?? NaN;
+    const b = hoverValues?.b ?? NaN;
+    return { i: hover.i, j: hover.j, a, b, z: lut.similarity(a), zStar: lut.similarity(b) };
+  }
+
+  function updateReadout(): void {
+    const h = hoverInfo();
+    if (!h || !source) {
+      readout.innerHTML = source ? '<span class="muted">Point at the plot: the figure takes both poses.</span>' : '';
+      return;
+    }
+    const fps = source.fps;
+    const approx = hoverValues && !hoverValues.exact ? '≈' : '';
+    const num = (v: number) => (Number.isFinite(v) ? `${approx}${v.toFixed(3)}` : '…');
+    readout.innerHTML =
+      `<div><b>t<sub>i</sub></b> ${(h.i / fps).toFixed(3)} s <span class="muted">frame ${h.i}</span></div>` +
+      `<div><b>t<sub>j</sub></b> ${(h.j / fps).toFixed(3)} s <span class="muted">frame ${h.j}</span></div>` +
+      `<div><b class="zr">Z</b> ${num(h.z)} <b class="zc">Z*</b> ${num(h.zStar)}</div>` +
+      (source.kind === 'distance' ? `<div class="muted">D ${num(h.a)} · D* ${num(h.b)}</div>` : '');
+  }
+
+  function setHoverCell(cell: { i: number; j: number } | null, announce: boolean): void {
+    if (cell && hover && cell.i === hover.i && cell.j === hover.j) return;
+    hover = cell;
+    hoverAbort?.abort();
+    hoverAbort = null;
+    hoverValues = cell ? lookup(cell.i, cell.j) : null;
+    if (cell && source && !(hoverValues?.exact)) {
+      const src = source;
+      const ctl = new AbortController();
+      hoverAbort = ctl;
+      src.tile({ i0: cell.i, i1: cell.i + 1, j0: cell.j, j1: cell.j + 1 }, ctl.signal).then((r) => {
+        if (ctl.signal.aborted || src !== source) return;
+        hoverValues = { a: r.a[0]!, b: r.b[0]!, exact: true };
+        updateReadout();
+        if (announce) emit('hover', hoverInfo());
+      }, () => { /* superseded */ });
+    }
+    updateReadout();
+    drawMarks();
+    if (announce) emit('hover', hoverInfo());
+  }
+
+  // ---- interaction
+  let drag: { x: number; y: number; vp: Viewport; moved: boolean; id: number } | null = null;
+
+  function localPoint(ev: { clientX: number; clientY: number }): { px: number; py: number } {
+    const r = canvas.getBoundingClientRect();
+    return { px: ev.clientX - r.left, py: ev.clientY - r.top };
+  }
+
+  function setViewport(next: Viewport): void {
+    if (!source) return;
+    const same = next.x0 === vp.x0 && next.y0 === vp.y0 && next.k === vp.k;
+    vp = next;
+    if (same) return;
+    const v = visibleRange(vp, source.n);
+    emit('view', { from: Math.max(0, Math.floor(v.x0)), to: Math.min(source.n, Math.ceil(v.x1)), viewport: vp });
+    requestDraw();
+    schedule();
+  }
+
+  plot.addEventListener('pointerdown', (ev) => {
+    if (ev.button !== 0) return;
+    plot.focus({ preventScroll: true });
+    const p = localPoint(ev);
+    drag = { x: p.px, y: p.py, vp, moved: false, id: ev.pointerId };
+    plot.setPointerCapture(ev.pointerId);
+  });
+  plot.addEventListener('pointermove', (ev) => {
+    if (!source) return;
+    const p = localPoint(ev);
+    if (drag && drag.id === ev.pointerId) {
+      const dx = p.px - drag.x;
+      const dy = p.py - drag.y;
+      if (!drag.moved && Math.hypot(dx, dy) > 4) { drag.moved = true; plot.classList.add('dragging'); }
+      if (drag.moved) { setViewport(panBy(drag.vp, dx, dy, source.n)); return; }
+    }
+    setHoverCell(cellAt(vp, p.px, p.py, source.n), true);
+  });
+  const endDrag = (ev: PointerEvent) => {
+    if (!drag || drag.id !== ev.pointerId) return;
+    const wasClick = !drag.moved;
+    drag = null;
+    plot.classList.remove('dragging');
+    if (wasClick && source && ev.type === 'pointerup') {
+      const p = localPoint(ev);
+      const c = cellAt(vp, p.px, p.py, source.n);
+      if (c) emit('pick', c);
+    }
+  };
+  plot.addEventListener('pointerup', endDrag);
+  plot.addEventListener('pointercancel', endDrag);
+  plot.addEventListener('pointerleave', () => { if (!drag) setHoverCell(null, true); });
+  plot.addEventListener('wheel', (ev) => {
+    if (!source) return;
+    ev.preventDefault();
+    const scale = ev.deltaMode === 1 ? 16 : ev.deltaMode === 2 ? 400 : 1;
+    const p = localPoint(ev);
+    setViewport(zoomAt(vp, Math.exp(-ev.deltaY * scale * 0.002), p.px, p.py, source.n));
+  }, { passive: false });
+  plot.addEventListener('dblclick', (ev) => {
+    if (!source) return;
+    const p = localPoint(ev);
+    setViewport(zoomAt(vp, ev.shiftKey ? 0.5 : 2, p.px, p.py, source.n));
+  });
+  plot.addEventListener('keydown', (ev) => {
+    if (!source) return;
+    const n = source.n;
+    const panStep = vp.width * 0.1;
+    let handled = true;
+    if (ev.key === '+' || ev.key === '=') zoomBy(1.5);
+    else if (ev.key === '-' || ev.key === '_') zoomBy(1 / 1.5);
+    else if (ev.key === '0') resetZoom();
+    else if (ev.shiftKey && ev.key === 'ArrowLeft') setViewport(panBy(vp, panStep, 0, n));
+    else if (ev.shiftKey && ev.key === 'ArrowRight') setViewport(panBy(vp, -panStep, 0, n));
+    else if (ev.shiftKey && ev.key === 'ArrowUp') setViewport(panBy(vp, 0, vp.height * 0.1, n));
+    else if (ev.shiftKey && ev.key === 'ArrowDown') setViewport(panBy(vp, 0, -vp.height * 0.1, n));
+    else handled = false;
+    if (handled) { ev.preventDefault(); ev.stopPropagation(); }
+  });
+
+  root.querySelectorAll<HTMLInputElement>(`input[name="${id}-ch"]`).forEach((r) => {
+    r.addEventListener('change', () => { if (r.checked) setChannels(r.value as Channels); });
+  });
+  thetaAuto.addEventListener('change', () => setThetaHalf(thetaAuto.checked ? 'auto' : Number(thetaInput.value)));
+  thetaInput.addEventListener('input', () => setThetaHalf(Number(thetaInput.value)));
+  root.querySelector('.tri-toolbar')!.addEventListener('click', (ev) => {
+    const act = (ev.target as HTMLElement).closest<HTMLButtonElement>('button[data-act]')?.dataset.act;
+    if (act === 'in') zoomBy(1.5);
+    else if (act === 'out') zoomBy(1 / 1.5);
+    else if (act === 'reset') resetZoom();
+    else if (act === 'png') void exportPng();
+    else if (act === 'npy') void exportNpy();
+  });
+
+  const resize = new ResizeObserver(() => layout());
+  resize.observe(plot);
+
+  // ---- API
+  function zoomBy(factor: number): void {
+    if (!source) return;
+    // Zoom about the time cursor when it is on screen, else about the middle, on the axis.
+    let px = vp.width / 2;
+    if (cursor !== null) {
+      const c = toScreen(vp, cursor, 0).px;
+      if (c >= 0 && c <= vp.width) px = c;
+    }
+    setViewport(zoomAt(vp, factor, px, vp.height, source.n));
+  }
+
+  function resetZoom(): void {
+    if (!source) return;
+    setViewport(fitViewport(source.n, vp.width, vp.height));
+  }
+
+  function showRange(from: number, to: number): void {
+    if (!source) return;
+    const span = Math.max(2, to - from);
+    const k = vp.width / span;
+    setViewport(clampViewport({ ...vp, k, x0: from - 0.5, y0: 0 }, source.n));
+  }
+
+  function setSource(next: TriangleSource | null): void {
+    abortAll();
+    probeAbort?.abort();
+    probing = false;
+    hoverAbort?.abort();
+    cache.clear();
+    generation++;
+    source = next;
+    hover = null;
+    hoverValues = null;
+    ready = false;
+    thetaAutoValue = next && next.kind === 'distance' ? null : 15;
+    plot.dataset.complete = 'false';
+    plot.setAttribute('aria-label', next
+      ? `Z/Z* plot of ${next.label ?? 'the clip'}, ${next.n} frames. + and − zoom, 0 fits, Shift+arrows pan.`
+      : 'Z/Z* plot (nothing loaded)');
+    if (!next) { requestDraw(); updateReadout(); return; }
+    overviewStart = performance.now();
+    ovStep = overviewStep(next.n, vp.width, vp.height, dpr);
+    vp = fitViewport(next.n, vp.width, vp.height);
+    startOverview(true);
+    rebuildLut();
+    const v = visibleRange(vp, next.n);
+    emit('view', { from: Math.max(0, Math.floor(v.x0)), to: Math.min(next.n, Math.ceil(v.x1)), viewport: vp });
+    if (next.kind === 'distance') {
+      const gen = generation;
+      void probeTheta(next, gen).then(() => { if (gen === generation) schedule(); });
+    } else schedule();
+    requestDraw();
+  }
+
+  function setChannels(c: Channels): void {
+    if (c === channels) return;
+    channels = c;
+    const radio = root.querySelector<HTMLInputElement>(`input[name="${id}-ch"][value="${c}"]`);
+    if (radio) radio.checked = true;
+    colourVersion++;
+    drawLegend();
+    requestDraw();
+  }
+
+  function setThetaHalf(t: number | 'auto'): void {
+    thetaMode = t === 'auto' ? 'auto' : Math.min(90, Math.max(0.5, t));
+    thetaAuto.checked = thetaMode === 'auto';
+    rebuildLut();
+    emit('theta', { degrees: currentTheta(), auto: thetaMode === 'auto' });
+  }
+
+  async function exportPng(): Promise<void> {
+    draw();
+    const blob = await new Promise<Blob | null>((res) => canvas.toBlob(res, 'image/png'));
+    if (blob) downloadBlob(blob, `${fileStem()}_ZZstar.png`);
+  }
+
+  function fileStem(): string {
+    return (source?.label ?? 'plot').replace(/\.[a-z0-9]+$/i, '').replace(/[^\w.-]+/g, '_');
+  }
+
+  async function exportNpy(): Promise<void> {
+    if (!source) return;
+    const v = visibleRange(vp, source.n);
+    let step = targetStep(vp, dpr, ovStep);
+    // Keep each array under ~64 MB.
+    while (Math.ceil((v.i1 - v.i0) / step) * Math.ceil((v.j1 - v.j0) / step) > 16e6) step *= 2;
+    const req: TileRequest = { i0: v.i0, i1: v.i1, j0: v.j0, j1: v.j1, step };
+    const r = await source.tile(req, new AbortController().signal);
+    const [na, nb] = source.kind === 'distance' ? ['D', 'Dstar'] : ['Z', 'Zstar'];
+    const tag = `i${v.i0}-${v.i1}_j${v.j0}-${v.j1}${step > 1 ? `_step${step}` : ''}`;
+    downloadBlob(new Blob([encodeNpy(r.a, [r.rows, r.cols]) as BlobPart], { type: 'application/octet-stream' }), `${fileStem()}_${na}_${tag}.npy`);
+    downloadBlob(new Blob([encodeNpy(r.b, [r.rows, r.cols]) as BlobPart], { type: 'application/octet-stream' }), `${fileStem()}_${nb}_${tag}.npy`);
+  }
+
+  layout();
+  rebuildLut();
+
+  return {
+    element: root,
+    setSource,
+    setCursor(frame) {
+      if (frame === cursor) return;
+      cursor = frame;
+      drawMarks();
+    },
+    setSelection(sel) {
+      selection = sel;
+      drawMarks();
+    },
+    setHover(cell) { setHoverCell(cell, false); },
+    setChannels,
+    setThetaHalf,
+    zoomBy,
+    resetZoom,
+    showRange,
+    exportPng,
+    exportNpy,
+    on(event, fn) {
+      const map = listeners as Record<string, Set<(e: unknown) => void>>;
+      const set = (map[event] ??= new Set());
+      const f = fn as (e: unknown) => void;
+      set.add(f);
+      return () => { set.delete(f); };
+    },
+    destroy() {
+      abortAll();
+      probeAbort?.abort();
+      generation++;
+      resize.disconnect();
+      cache.clear();
+      root.remove();
+    },
+  };
+}
+
+export type { Channels, SourceKind } from './colour';
+export type { Viewport } from './triangleGeometry';
+/** The d3 selection type, re-exported for panels that extend the overlay. */
+export type OverlaySelection = Selection<SVGSVGElement, unknown, null, undefined>;

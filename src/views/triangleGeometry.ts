@@ -1,0 +1,142 @@
+/**
+ * Geometry of the rotated Z/Z* triangle (MATH.md §5), pure (no DOM) so it is unit-tested.
+ *
+ * Plot coordinates, in frames: x = (i + j)/2 runs along the identity axis (time), h = (j − i)/2
+ * is the height above it (half the lag). One scale `k` (CSS pixels per frame) serves both axes
+ * so the triangle stays right-angled whatever the zoom. Screen y grows downwards; the bottom
+ * edge of the plot is at height `y0`, the left edge at time `x0`.
+ */
+
+export interface Viewport {
+  /** Plot size in CSS pixels. */
+  width: number;
+  height: number;
+  /** Time (frames) at the left edge. */
+  x0: number;
+  /** Height above the identity axis (frames) at the bottom edge; 0 keeps the axis in view. */
+  y0: number;
+  /** CSS pixels per frame, both axes. */
+  k: number;
+}
+
+export interface PlotPoint { x: number; h: number }
+
+/** The largest cell size we zoom to: a single frame pair becomes a big diamond. */
+export const MAX_PIXELS_PER_FRAME = 48;
+
+export function toPlot(vp: Viewport, px: number, py: number): PlotPoint {
+  return { x: vp.x0 + px / vp.k, h: vp.y0 + (vp.height - py) / vp.k };
+}
+
+export function toScreen(vp: Viewport, x: number, h: number): { px: number; py: number } {
+  return { px: (x - vp.x0) * vp.k, py: vp.height - (h - vp.y0) * vp.k };
+}
+
+/** The frame pair (i ≤ j) whose cell holds the screen point, or null outside the triangle. */
+export function cellAt(vp: Viewport, px: number, py: number, n: number): { i: number; j: number } | null {
+  const { x, h } = toPlot(vp, px, py);
+  if (h < 0) return null;
+  // + 0 turns a rounded −0 into 0
+  const i = Math.round(x - h) + 0;
+  const j = Math.round(x + h) + 0;
+  if (i < 0 || j > n - 1 || i > j) return null;
+  return { i, j };
+}
+
+/** Screen position of the centre of cell (i, j). */
+export function cellCentre(vp: Viewport, i: number, j: number): { px: number; py: number } {
+  return toScreen(vp, (i + j) / 2, Math.abs(j - i) / 2);
+}
+
+/** The zoom range: from the whole triangle in view to MAX_PIXELS_PER_FRAME. */
+export function zoomLimits(n: number, width: number, height: number): { kMin: number; kMax: number } {
+  const span = Math.max(1, n);
+  const kMin = Math.min(width / span, height / (span / 2));
+  return { kMin, kMax: Math.max(kMin, MAX_PIXELS_PER_FRAME) };
+}
+
+/** The whole triangle, centred, identity axis on the bottom edge. */
+export function fitViewport(n: number, width: number, height: number): Viewport {
+  const { kMin } = zoomLimits(n, width, height);
+  const span = Math.max(1, n);
+  return { width, height, k: kMin, y0: 0, x0: -0.5 - (width / kMin - span) / 2 };
+}
+
+/** Keeps the zoom within limits and the view over the triangle. */
+export function clampViewport(vp: Viewport, n: number): Viewport {
+  const { kMin, kMax } = zoomLimits(n, vp.width, vp.height);
+  const k = Math.min(kMax, Math.max(kMin, vp.k));
+  const span = Math.max(1, n);
+  const w = vp.width / k;
+  const hgt = vp.height / k;
+  let x0 = vp.x0;
+  if (w >= span) x0 = -0.5 - (w - span) / 2;
+  else x0 = Math.min(span - 0.5 - w, Math.max(-0.5, x0));
+  const top = span / 2;
+  const y0 = hgt >= top ? 0 : Math.min(top - hgt, Math.max(0, vp.y0));
+  return { ...vp, k, x0, y0 };
+}
+
+/** Zooms by `factor` keeping the plot point under (px, py) where it is. */
+export function zoomAt(vp: Viewport, factor: number, px: number, py: number, n: number): Viewport {
+  const p = toPlot(vp, px, py);
+  const { kMin, kMax } = zoomLimits(n, vp.width, vp.height);
+  const k = Math.min(kMax, Math.max(kMin, vp.k * factor));
+  return clampViewport({ ...vp, k, x0: p.x - px / k, y0: p.h - (vp.height - py) / k }, n);
+}
+
+/** Moves the content by (dx, dy) screen pixels (a drag). */
+export function panBy(vp: Viewport, dx: number, dy: number, n: number): Viewport {
+  return clampViewport({ ...vp, x0: vp.x0 - dx / vp.k, y0: vp.y0 + dy / vp.k }, n);
+}
+
+/** Centres the view on time x (frames), keeping the zoom. */
+export function centreOn(vp: Viewport, x: number, n: number): Viewport {
+  return clampViewport({ ...vp, x0: x - vp.width / vp.k / 2 }, n);
+}
+
+/** Resizes, keeping the left edge and the zoom relative to the whole triangle. */
+export function resizeViewport(vp: Viewport, width: number, height: number, n: number): Viewport {
+  const before = zoomLimits(n, vp.width, vp.height).kMin;
+  const after = zoomLimits(n, width, height).kMin;
+  return clampViewport({ ...vp, width, height, k: vp.k * (after / before) }, n);
+}
+
+export interface VisibleRange {
+  /** Time range on screen (frames). */
+  x0: number; x1: number;
+  /** Height range on screen (frames, h0 ≥ 0). */
+  h0: number; h1: number;
+  /** Bounding box of the visible cells, half-open, clipped to [0, n). */
+  i0: number; i1: number; j0: number; j1: number;
+}
+
+export function visibleRange(vp: Viewport, n: number): VisibleRange {
+  const x0 = vp.x0;
+  const x1 = vp.x0 + vp.width / vp.k;
+  const h0 = Math.max(0, vp.y0);
+  const h1 = vp.y0 + vp.height / vp.k;
+  const clip = (v: number) => Math.min(n, Math.max(0, v));
+  return {
+    x0, x1, h0, h1,
+    i0: clip(Math.floor(x0 - h1 - 0.5)), i1: clip(Math.ceil(x1 - h0 + 0.5) + 1),
+    j0: clip(Math.floor(x0 + h0 - 0.5)), j1: clip(Math.ceil(x1 + h1 + 0.5) + 1),
+  };
+}
+
+/**
+ * Canvas transform (a, b, c, d, e, f) that draws an image whose column u is frame j and row v
+ * is frame i (both in frames) into device pixels of the rotated plot:
+ * px = k·((u + v)/2 − x0), py = H − k·((u − v)/2 − y0), times the device pixel ratio.
+ */
+export function pairTransform(vp: Viewport, dpr: number): [number, number, number, number, number, number] {
+  const s = (vp.k * dpr) / 2;
+  return [s, -s, s, s, -vp.k * dpr * vp.x0, dpr * (vp.height + vp.k * vp.y0)];
+}
+
+/** Frames per device pixel along the time axis, as the power of two at or below it (≥ 1). */
+export function stepForScale(k: number, dpr: number): number {
+  const framesPerPixel = 1 / (k * dpr);
+  if (!(framesPerPixel > 1)) return 1;
+  return 2 ** Math.floor(Math.log2(framesPerPixel));
+}

@@ -1,0 +1,93 @@
+/**
+ * Headless Chromium for the e2e tests (the system /usr/bin/chromium, driven by playwright-core;
+ * never a downloaded browser), with helpers to read the page back.
+ */
+import { chromium, type BrowserContext, type Page } from 'playwright-core';
+import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { PROJECT_ROOT } from '../dataDir';
+
+export const ARTIFACTS = join(PROJECT_ROOT, 'tests', 'e2e', 'artifacts');
+
+export interface Session {
+  context: BrowserContext;
+  page: Page;
+  /** Console errors and uncaught exceptions seen so far. */
+  problems: string[];
+  close(): Promise<void>;
+}
+
+export async function openBrowser(viewport = { width: 1280, height: 720 }): Promise<Session> {
+  const dir = mkdtempSync(join(tmpdir(), 'pp-e2e-'));
+  const context = await chromium.launchPersistentContext(dir, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    viewport,
+    acceptDownloads: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const page = context.pages()[0] ?? await context.newPage();
+  const problems: string[] = [];
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  mkdirSync(ARTIFACTS, { recursive: true });
+  return {
+    context, page, problems,
+    async close() {
+      await context.close();
+      rmSync(dir, { recursive: true, force: true });
+    },
+  };
+}
+
+export async function shot(page: Page, name: string): Promise<void> {
+  await page.screenshot({ path: join(ARTIFACTS, `${name}.png`) });
+}
+
+/** Waits until the status line matches. */
+export async function waitStatus(page: Page, re: RegExp, timeout = 30_000): Promise<string> {
+  const handle = await page.waitForFunction(
+    ([src, flags]) => {
+      const t = document.querySelector('[data-testid="status"]')?.textContent ?? '';
+      return new RegExp(src, flags).test(t) ? t : null;
+    },
+    [re.source, re.flags] as const,
+    { timeout, polling: 50 },
+  );
+  return (await handle.jsonValue()) as string;
+}
+
+/** Waits until the plot has computed everything it wants for the current view. */
+export async function waitPlotComplete(page: Page, timeout = 30_000): Promise<void> {
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="triangle"]')?.dataset.complete === 'true', undefined, { timeout, polling: 50 });
+  // and painted
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
+export interface PlotPixels { width: number; height: number; data: Uint8Array }
+
+/** The plot canvas's pixels (RGBA), downsampled by `every` on both axes (sent as base64). */
+export async function plotPixels(page: Page, every = 1): Promise<PlotPixels> {
+  const r = await page.evaluate((k) => {
+    const c = document.querySelector<HTMLCanvasElement>('[data-testid="triangle-canvas"]')!;
+    const g = c.getContext('2d')!;
+    const img = g.getImageData(0, 0, c.width, c.height);
+    const w = Math.floor(c.width / k);
+    const h = Math.floor(c.height / k);
+    const out = new Uint8Array(w * h * 4);
+    for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+      const src = ((y * k) * c.width + x * k) * 4;
+      out.set(img.data.subarray(src, src + 4), (y * w + x) * 4);
+    }
+    let bin = '';
+    for (let i = 0; i < out.length; i += 0x8000) bin += String.fromCharCode(...out.subarray(i, i + 0x8000));
+    return { width: w, height: h, b64: btoa(bin) };
+  }, every);
+  return { width: r.width, height: r.height, data: new Uint8Array(Buffer.from(r.b64, 'base64')) };
+}
+
+export async function attr(page: Page, testid: string, name: string): Promise<string | null> {
+  return page.getAttribute(`[data-testid="${testid}"]`, name);
+}

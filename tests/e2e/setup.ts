@@ -1,0 +1,43 @@
+/**
+ * vitest globalSetup of the e2e project: builds the site (wasm, then `vite build`, into a
+ * fresh folder so two runs at once never serve each other's half-written files), serves it
+ * twice (with COOP/COEP at /, and on a sub-path without any special header, like a plain
+ * static host) and hands the URLs to the tests through `inject('site')`.
+ * PP_E2E_NO_BUILD=1 serves the existing dist/ instead (for quick reruns after `npm run build`).
+ */
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { TestProject } from 'vitest/node';
+import { PROJECT_ROOT } from '../dataDir';
+import { serveStatic } from './server';
+
+declare module 'vitest' {
+  export interface ProvidedContext {
+    site: { isolated: string; plain: string };
+  }
+}
+
+export default async function setup(project: TestProject): Promise<() => Promise<void>> {
+  let dist = join(PROJECT_ROOT, 'dist');
+  let scratch: string | null = null;
+  if (!process.env.PP_E2E_NO_BUILD || !existsSync(join(dist, 'index.html'))) {
+    scratch = mkdtempSync(join(tmpdir(), 'pp-site-'));
+    dist = join(scratch, 'dist');
+    // vitest sets NODE_ENV=test, which would make vite build a development bundle (no service
+    // worker, no minification): build what `npm run build` builds.
+    const env = { ...process.env, NODE_ENV: 'production' };
+    const run = (args: string[]) => execFileSync(process.execPath, args, { cwd: PROJECT_ROOT, env, stdio: ['ignore', 'ignore', 'inherit'] });
+    run([join(PROJECT_ROOT, 'scripts', 'build-wasm.mjs')]);
+    run([join(PROJECT_ROOT, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'warn', '--outDir', dist, '--emptyOutDir']);
+  }
+  const isolated = await serveStatic(dist, { isolation: true });
+  const plain = await serveStatic(dist, { base: '/some/sub/path/' });
+  project.provide('site', { isolated: isolated.url, plain: plain.url });
+  return async () => {
+    await isolated.close();
+    await plain.close();
+    if (scratch) rmSync(scratch, { recursive: true, force: true });
+  };
+}
