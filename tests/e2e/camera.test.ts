@@ -389,6 +389,8 @@ describe('camera panel with the fake webcam', () => {
       }
 
       // ---- hovering the live plot shows the two body images and their Z, Z*
+      // In the full page the camera panel sits below the fold: bring the plot on screen first.
+      await page.locator('[data-testid="camera-live-plot"]').scrollIntoViewIfNeeded();
       const box = (await page.locator('[data-testid="camera-live-plot"]').boundingBox())!;
       await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.7);
       await expect.poll(() => page.textContent('[data-testid="camera-hover"]')).toMatch(/frames \d+ .* and \d+ .*Z\*/s);

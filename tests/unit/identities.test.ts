@@ -111,3 +111,23 @@ describeData('MATH.md §4 identities on real trials', () => {
     expect(selfMirror(sym)).toBeLessThan(1e-15);
   });
 });
+
+describeData('a chosen body model', () => {
+  it('weights select what D measures, and a model must be closed under the mirror', () => {
+    const clip = loadClip('07.asf', '07_03.amc');
+    const legs = bodyState(clip, { joints: ['root', 'lfemur', 'rfemur', 'ltibia', 'rtibia'], weights: [0, 1, 1, 1, 1] });
+    const arms = bodyState(clip, { joints: ['lhumerus', 'rhumerus', 'lradius', 'rradius'] });
+    expect(legs.joints).toHaveLength(5);
+    expect(Array.from(legs.weights)).toEqual([0, 0.25, 0.25, 0.25, 0.25]);
+    expect(arms.twin[0]).toBe(1);
+    const a = selectFrames(legs, 0, 200, 10);
+    const b = selectFrames(arms, 0, 200, 10);
+    const A = matrices(a);
+    const B = matrices(b);
+    // the legs' and arms' pictures differ, and the legs-only distance ignores the root
+    expect(maxDiff(A.D, B.D)).toBeGreaterThan(1e-3);
+    const noRoot = bodyState(clip, { joints: ['lfemur', 'rfemur', 'ltibia', 'rtibia'] });
+    expect(maxDiff(A.D, matrices(selectFrames(noRoot, 0, 200, 10)).D)).toBeLessThan(1e-12);
+    expect(() => bodyState(clip, { joints: ['root', 'lfemur'] })).toThrow(/mirror twin "rfemur" is not/);
+  });
+});
