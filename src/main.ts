@@ -17,6 +17,12 @@ import { mountFigure, SIDE_COLOURS } from './views/figure';
 import { mountTimeline } from './views/timeline';
 import { mountClipList, mountGallery } from './views/library';
 import { mountCameraPanel } from './views/cameraPanel';
+import { GraphJob, type GraphJobUpdate, type GraphResult } from './app/graphJob';
+import type { Highlights } from './app/store';
+import { DEFAULT_THRESHOLDS, motifsToCsv, toDot, toGraphML, toNodeLink, type GraphThresholds } from './graph/index';
+import { motifWords, mountGraphView, mountMotifBand, mountSpanOverlay, type GraphFrames } from './views/graphView';
+import { PLOT_MARGIN } from './views/triangle';
+import { downloadBlob } from './views/download';
 
 const $ = <T extends HTMLElement>(sel: string) => document.querySelector<T>(sel)!;
 
@@ -262,6 +268,181 @@ triangle.on('error', (err) => {
   renderStatus();
 });
 speed.onPick((f) => store.set({ cursor: clampFrame(f), playing: false }));
+
+// ---- motion graph (issue 4): the graph beside the plot, motifs along its time axis
+const graphPanel = $('#graph-panel');
+const graphStatusEl = $('[data-testid="graph-status"]');
+let graphResult: GraphResult | null = null;
+/** When the current clip's plot became ready, until its graph is shown (for the measurement). */
+let plotReadyAt: number | null = null;
+
+const graphJob = new GraphJob(onGraphUpdate, DEFAULT_THRESHOLDS);
+const graphView = mountGraphView($('#graph-host'), {
+  thresholds: { ...DEFAULT_THRESHOLDS },
+  svgButton: false,
+  onHover: (f) => store.set({ highlights: f ? graphHighlights(f) : null }),
+  onPlay: playGraphItem,
+  onThresholds: (t: GraphThresholds) => graphJob.setThresholds(t),
+});
+const bandHost = document.createElement('div');
+bandHost.className = 'motif-band-host';
+triangle.element.insertAdjacentElement('afterend', bandHost);
+const band = mountMotifBand(bandHost, {
+  onHover: (m) => store.set({ highlights: m && graphResult ? { kind: 'span', spans: [{ from: m.from - graphResult.base, to: m.to - graphResult.base + 1 }] } : null }),
+  onClick: (m) => {
+    if (!graphResult) return;
+    const from = clampFrame(m.from - graphResult.base);
+    store.set({ cursor: from, playing: false, selection: { from, to: clampFrame(m.to - graphResult.base) + 1 } });
+  },
+});
+const spanOverlay = mountSpanOverlay(triangle.element.querySelector<HTMLElement>('.tri-plot')!);
+
+triangle.on('view', ({ viewport }) => {
+  spanOverlay.setViewport(viewport, currentClip()?.nFrames ?? 0);
+  band.setAxis({ x0: viewport.x0, k: viewport.k, left: PLOT_MARGIN.left, width: viewport.width });
+});
+// The graph is read once the overview is complete, so it never delays the first picture.
+triangle.on('ready', () => {
+  const c = currentClip();
+  if (!c || graphJob.clip === c) return;
+  plotReadyAt = performance.now();
+  graphJob.run(c);
+});
+
+function setGraphStatus(text: string, state: 'waiting' | 'busy' | 'done' | 'error'): void {
+  if (graphStatusEl.textContent !== text) graphStatusEl.textContent = text;
+  graphPanel.dataset.state = state;
+  graphStatusEl.classList.toggle('is-error', state === 'error');
+}
+
+function onGraphUpdate(u: GraphJobUpdate): void {
+  const clip = u.kind === 'done' ? u.result.clip : u.clip;
+  if (clip !== currentClip()) return;
+  if (u.kind === 'reading') setGraphStatus(`Reading motion graph… ${Math.round(u.fraction * 100)} %`, 'busy');
+  else if (u.kind === 'analysing') setGraphStatus(graphResult ? 'Analysing again…' : 'Reading motion graph… analysing', 'busy');
+  else if (u.kind === 'error') setGraphStatus(`Motion graph failed: ${u.message}`, 'error');
+  else showGraph(u.result);
+}
+
+function showGraph(r: GraphResult): void {
+  graphResult = r;
+  graphPlays.clear();
+  const a = r.analysis;
+  graphView.setAnalysis(a);
+  graphView.setCursor(store.state.cursor + r.base);
+  band.setMotifs(a.motifs, r.base);
+  band.setCursor(store.state.cursor);
+  const c = a.classification;
+  const what = c.labels.length ? c.labels.map(motifWords).join(' + ') : 'no dominant motif';
+  const states = a.graph.nodes.length;
+  const paths = a.graph.edges.length;
+  setGraphStatus(`${what[0]!.toUpperCase()}${what.slice(1)}${c.period_s ? `, period ${c.period_s.toFixed(2)} s` : ''}` +
+    ` · ${states} state${states === 1 ? '' : 's'}, ${paths} path${paths === 1 ? '' : 's'} · ${a.motifs.length} motif${a.motifs.length === 1 ? '' : 's'}` +
+    ` · symmetric ${Math.round(100 * c.symmetricFraction)} %`, 'done');
+  graphPanel.dataset.classification = c.labels.join(' ');
+  graphPanel.dataset.clip = r.clip.name;
+  for (const b of graphPanel.querySelectorAll<HTMLButtonElement>('[data-export]')) b.disabled = false;
+  if (!r.cached && plotReadyAt !== null) {
+    const t0 = plotReadyAt;
+    plotReadyAt = null;
+    // Measured when the drawing is on screen: the frame after setAnalysis.
+    requestAnimationFrame(() => {
+      document.body.dataset.plotToGraphMs = (performance.now() - t0).toFixed(0);
+      document.body.dataset.graphReadMs = r.readMs.toFixed(0);
+      document.body.dataset.graphAnalyseMs = r.analyseMs.toFixed(0);
+    });
+  }
+}
+
+function clearGraph(clip: LoadedClip | null): void {
+  graphResult = null;
+  graphView.setAnalysis(null);
+  graphView.setCursor(null);
+  band.setMotifs([]);
+  delete graphPanel.dataset.classification;
+  delete graphPanel.dataset.clip;
+  for (const b of graphPanel.querySelectorAll<HTMLButtonElement>('[data-export]')) b.disabled = true;
+  setGraphStatus(clip ? 'Motion graph: waiting for the plot' : 'Motion graph: no clip', 'waiting');
+}
+
+/** A hovered state's visits or path's traversals as page frames [from, to). */
+function graphHighlights(f: GraphFrames): Highlights | null {
+  if (!graphResult || f.spans.length === 0) return null;
+  const b = graphResult.base;
+  return { kind: f.kind === 'node' ? 'state' : 'path', spans: f.spans.map((s) => ({ from: s.from - b, to: s.to - b + 1, backward: s.backward })) };
+}
+
+// Clicking a state or path plays its visits or traversals one after another, a click each.
+const graphPlays = new Map<string, number>();
+/** The span being played, page frames [from, to): playback stops at its end. */
+let playSpan: { from: number; to: number } | null = null;
+
+function playGraphItem(f: GraphFrames): void {
+  const c = currentClip();
+  if (!graphResult || !c || f.spans.length === 0) return;
+  const k = (graphPlays.get(f.id) ?? 0) % f.spans.length;
+  graphPlays.set(f.id, k + 1);
+  const s = f.spans[k]!;
+  const from = clampFrame(s.from - graphResult.base);
+  const to = clampFrame(s.to - graphResult.base) + 1;
+  if (f.kind === 'node' && to - from < 0.15 * c.fps) {
+    // A passing visit is a pose: show it.
+    const at = clampFrame((f.frames[k] ?? s.from) - graphResult.base);
+    playSpan = null;
+    store.set({ cursor: at, playing: false, selection: { from, to } });
+    return;
+  }
+  playSpan = { from, to };
+  store.set({ cursor: from, selection: { from, to }, playing: true });
+}
+
+let graphClip: LoadedClip | null = null;
+store.subscribe((s, prev) => {
+  const clip = currentClip(s);
+  if (clip !== graphClip) {
+    graphClip = clip;
+    graphJob.cancel();
+    playSpan = null;
+    plotReadyAt = null;
+    const hit = clip ? graphJob.cached(clip) : null;
+    if (hit) showGraph(hit); else clearGraph(clip);
+    if (s.highlights) queueMicrotask(() => store.set({ highlights: null }));
+  }
+  if (s.highlights !== prev.highlights) {
+    const h = s.highlights;
+    spanOverlay.setSpans(h?.spans ?? null, h?.kind === 'state' ? 'cells' : h?.kind === 'path' ? 'ridges' : null);
+    band.setHighlights(h?.spans ?? null);
+  }
+  if (s.cursor !== prev.cursor || clip !== currentClip(prev)) {
+    graphView.setCursor(graphResult ? s.cursor + graphResult.base : null);
+    band.setCursor(s.cursor);
+  }
+  // (The first playback tick can step back a frame or two: its clock starts a little late.)
+  if (playSpan && (!s.playing || s.cursor < playSpan.from - 0.05 * (clip?.fps ?? 120))) playSpan = null;
+  else if (playSpan && s.cursor >= playSpan.to - 1) {
+    const end = playSpan.to - 1;
+    playSpan = null;
+    store.set({ playing: false, cursor: end });
+  }
+});
+
+graphPanel.querySelector('.graph-exports')!.addEventListener('click', (ev) => {
+  const kind = (ev.target as HTMLElement).closest<HTMLButtonElement>('button[data-export]')?.dataset.export;
+  if (!kind || !graphResult) return;
+  const r = graphResult;
+  const stem = r.clip.name.replace(/\.[a-z0-9]+$/i, '').replace(/[^\w.-]+/g, '_');
+  const graph = graphView.shownGraph() ?? r.analysis.graph;
+  const save = (text: string, type: string, name: string) => downloadBlob(new Blob([text], { type }), name);
+  if (kind === 'graph-json') save(JSON.stringify(toNodeLink(graph), null, 2) + '\n', 'application/json', `${stem}_motion-graph.json`);
+  else if (kind === 'graph-dot') save(toDot(graph, stem), 'text/vnd.graphviz', `${stem}_motion-graph.dot`);
+  else if (kind === 'graph-graphml') save(toGraphML(graph), 'application/graphml+xml', `${stem}_motion-graph.graphml`);
+  else if (kind === 'graph-svg') save(graphView.toSVG(), 'image/svg+xml', `${stem}_motion-graph.svg`);
+  else if (kind === 'motifs-csv') save(motifsToCsv(r.analysis.motifs), 'text/csv', `${stem}_motifs.csv`);
+  else if (kind === 'motifs-json') {
+    const doc = { clip: r.clip.name, frames: 'file frames, 1-based, inclusive', motifs: r.analysis.motifs, classification: r.analysis.classification, thresholds: r.thresholds };
+    save(JSON.stringify(doc, null, 2) + '\n', 'application/json', `${stem}_motifs.json`);
+  }
+});
 
 startPlayback(store, currentClip);
 

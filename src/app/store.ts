@@ -27,11 +27,22 @@ export interface AppState {
   hover: { i: number; j: number } | null;
   /** A highlighted span of frames [from, to), e.g. a path of the motion graph; or null. */
   selection: { from: number; to: number } | null;
+  /**
+   * Spans of frames [from, to) lit up together while something is hovered: every visit of a
+   * motion-graph state, every traversal of a path (`backward` when run in reverse), a motif.
+   */
+  highlights: Highlights | null;
   /** Frames [from, to) the plot currently shows along its time axis (written by the plot). */
   view: { from: number; to: number } | null;
   playing: boolean;
   /** Playback rate, 1 = the clip's fps. */
   speed: number;
+}
+
+export interface Highlights {
+  /** What the spans are: a state's visits, a path's traversals, or plain spans (a motif). */
+  kind: 'state' | 'path' | 'span';
+  spans: readonly { from: number; to: number; backward?: boolean }[];
 }
 
 export type Listener<S> = (state: S, previous: S) => void;
@@ -66,7 +77,7 @@ export class Store<S extends object> {
 }
 
 export const store = new Store<AppState>({
-  clips: [], currentId: null, cursor: 0, hover: null, selection: null, view: null, playing: false, speed: 1,
+  clips: [], currentId: null, cursor: 0, hover: null, selection: null, highlights: null, view: null, playing: false, speed: 1,
 });
 
 export function currentClip(s: AppState = store.state): LoadedClip | null {

@@ -6,7 +6,8 @@
  * subscripts). Hover a state or path to highlight its frames, click to play them; thresholds
  * and the racemisation toggle live in the panel; the drawing exports as SVG.
  *
- * Also here: the motif band, the motifs as coloured spans along the triangle's time axis.
+ * Also here: the motif band, the motifs as coloured spans along the triangle's time axis, and
+ * the span overlay, which lights a hovered state's visits or a path's traversals on the triangle.
  *
  * The view draws and reports; it computes nothing. The page runs analyzeMotion and calls
  * `setAnalysis`; hover/play/threshold changes come back through callbacks and as DOM events
@@ -15,6 +16,8 @@
 import { forceCollide, forceSimulation, forceX, forceY, select, type Selection } from 'd3';
 import { DEFAULT_THRESHOLDS, racemise, type GraphThresholds } from '../graph/index';
 import type { GraphEdge, GraphNode, Motif, MotifLabel, MotionAnalysis, MotionGraph } from '../graph/types';
+import { PLOT_MARGIN } from './triangle';
+import { toScreen, type Viewport } from './triangleGeometry';
 
 /** What a hovered or clicked state or path stands for: 1-based file frames, inclusive. */
 export interface GraphFrames {
@@ -36,6 +39,8 @@ export interface GraphViewOptions {
   onThresholds?: (t: GraphThresholds) => void;
   /** Initial thresholds shown in the controls (default DEFAULT_THRESHOLDS). */
   thresholds?: GraphThresholds;
+  /** Show the panel's own SVG button (default true; off when the page has its own exports). */
+  svgButton?: boolean;
 }
 
 export interface GraphView {
@@ -47,6 +52,8 @@ export interface GraphView {
   setThresholds(t: GraphThresholds): void;
   /** A standalone SVG document of the drawing (styles inlined). */
   toSVG(): string;
+  /** The graph as drawn: the analysis's, or racemised when the toggle is on. */
+  shownGraph(): MotionGraph | null;
   readonly svg: SVGSVGElement;
   destroy(): void;
 }
@@ -62,16 +69,16 @@ const STYLE_ID = 'motion-graph-style';
 const SVG_CSS = `
 .mg-bg { fill: #15181e; }
 .mg-axis { stroke: #5d6575; stroke-dasharray: 4 4; stroke-width: 1; }
-.mg-axis-label { fill: #8d95a5; font: 10.5px system-ui, sans-serif; }
+.mg-axis-label { fill: #8d95a5; font: 12px system-ui, sans-serif; }
 .mg-node circle { fill: #1d2129; stroke: #e4e7ee; stroke-width: 1.6; }
 .mg-node.symmetric circle { stroke: #ffffff; fill: #2b3039; }
 .mg-node.inferred circle { stroke-dasharray: 3 3; stroke: #8d95a5; }
-.mg-node text { fill: #e4e7ee; font: 600 14px Georgia, 'Times New Roman', serif; text-anchor: middle; dominant-baseline: central; pointer-events: none; }
+.mg-node text { fill: #e4e7ee; font: 600 17px Georgia, 'Times New Roman', serif; text-anchor: middle; dominant-baseline: central; pointer-events: none; }
 .mg-node.inferred text { fill: #8d95a5; }
 .mg-edge path.line { fill: none; stroke: #c9ced8; stroke-width: 1.5; }
 .mg-edge path.hit { fill: none; stroke: transparent; stroke-width: 12; }
 .mg-edge.inferred path.line { stroke-dasharray: 4 4; stroke: #8d95a5; }
-.mg-edge text { fill: #c9ced8; font: italic 12px Georgia, 'Times New Roman', serif; text-anchor: middle; dominant-baseline: central; pointer-events: none; paint-order: stroke; stroke: #15181e; stroke-width: 3px; }
+.mg-edge text { fill: #c9ced8; font: italic 15px Georgia, 'Times New Roman', serif; text-anchor: middle; dominant-baseline: central; pointer-events: none; paint-order: stroke; stroke: #15181e; stroke-width: 3px; }
 .mg-edge.inferred text { fill: #8d95a5; }
 .mg-hot circle, .mg-hot path.line { stroke: #7aa2f7 !important; stroke-width: 2.6 !important; }
 .mg-hot text { fill: #a9c1ff !important; }
@@ -96,6 +103,12 @@ const PANEL_CSS = `
 .mg-band text { fill: var(--muted, #8d95a5); font: 10px system-ui, sans-serif; dominant-baseline: central; }
 .mg-band rect.span { cursor: pointer; }
 .mg-band rect.span:hover { stroke: #fff; stroke-width: 1; }
+.mg-band .mg-band-hl { fill: rgba(122, 162, 247, 0.28); stroke: #7aa2f7; stroke-width: 1; }
+.mg-band .mg-band-cursor { stroke: #ffe08a; stroke-width: 1.5; }
+.mg-spans .mg-span-tri { fill: rgba(122, 162, 247, 0.16); stroke: #7aa2f7; stroke-width: 1.3; }
+.mg-spans .mg-span-axis { fill: #7aa2f7; }
+.mg-spans .mg-span-pair { fill: none; stroke: #ffffff; stroke-width: 1.5; }
+.mg-spans .mg-span-ridge { fill: none; stroke: #ffffff; stroke-width: 2; stroke-opacity: 0.9; stroke-linecap: round; }
 `;
 
 function ensureStyle(): void {
@@ -104,6 +117,11 @@ function ensureStyle(): void {
   st.id = STYLE_ID;
   st.textContent = PANEL_CSS;
   document.head.appendChild(st);
+}
+
+/** A motif label in words: 'anti-phase-cycle' → 'anti-phase cycle'. */
+export function motifWords(label: string): string {
+  return label.replace(/-/g, ' ').replace(/^anti /, 'anti-');
 }
 
 /** Splits a thesis-notation name into runs with and without an overline. */
@@ -288,7 +306,9 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
   });
   form.addEventListener('submit', (ev) => ev.preventDefault());
   racemicBox.addEventListener('change', () => { racemic = racemicBox.checked; draw(); });
-  root.querySelector<HTMLButtonElement>('[data-testid="graph-svg"]')!.addEventListener('click', () => {
+  const svgButton = root.querySelector<HTMLButtonElement>('[data-testid="graph-svg"]')!;
+  if (opts.svgButton === false) svgButton.remove();
+  svgButton.addEventListener('click', () => {
     const blob = new Blob([toSVG()], { type: 'image/svg+xml' });
     const a = document.createElement('a');
     a.href = URL.createObjectURL(blob);
@@ -400,6 +420,7 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
     setCursor(frame) { cursorFrame = frame; markCursor(); },
     setThresholds(t) { thresholds = { ...t }; showThresholds(); },
     toSVG,
+    shownGraph: shown,
     svg,
     destroy() { root.remove(); },
   };
@@ -428,18 +449,39 @@ export interface MotifBandOptions {
   onClick?: (m: Motif) => void;
 }
 
+/** The triangle's time axis: frame x (0-based page frame) sits at left + (x − x0)·k pixels. */
+export interface TimeAxis {
+  /** Frame at the left edge of the plot (the triangle's viewport x0). */
+  x0: number;
+  /** Pixels per frame. */
+  k: number;
+  /** Left edge of the plot and its width, CSS pixels from the band's left. */
+  left: number;
+  width: number;
+}
+
 export interface MotifBand {
-  /** Motifs to draw (frames 1-based, as analyzeMotion gives them). */
-  setMotifs(motifs: Motif[]): void;
-  /** The time window shown along the triangle's axis, 1-based frames [from, to]. */
+  /**
+   * Motifs to draw (1-based file frames, as analyzeMotion gives them); `base` is the file
+   * frame of page frame 0 (default 1).
+   */
+  setMotifs(motifs: Motif[], base?: number): void;
+  /** Follows the triangle's zoom and pan exactly (its viewport and margins). */
+  setAxis(axis: TimeAxis): void;
+  /** The time window shown, 1-based frames [from, to] (an approximate axis, without setAxis). */
   setView(from: number, to: number): void;
-  /** Width in CSS pixels to match the triangle's time axis (and its left offset). */
+  /** Width in CSS pixels of the time axis (and its left offset), with setView. */
   setWidth(width: number, left?: number): void;
+  /** Spans of page frames [from, to) drawn over every lane (e.g. a hovered graph state). */
+  setHighlights(spans: readonly { from: number; to: number }[] | null): void;
+  /** The time cursor (page frame), or null. */
+  setCursor(frame: number | null): void;
   readonly svg: SVGSVGElement;
   destroy(): void;
 }
 
 const LANE = 9;
+const LANE_GAP = 2;
 /** Lane order: the Z/Z* motifs first, then the plain ones. */
 const LANE_ORDER: MotifLabel[] = [
   'anti-palindrome', 'anti-phase-cycle', 'symmetric-palindrome', 'asymmetric-palindrome', 'symmetric-cycle',
@@ -449,31 +491,55 @@ const LANE_ORDER: MotifLabel[] = [
 
 /**
  * Mounts a band of motif lanes (one per label present) to sit under the triangle's time
- * axis: each motif a coloured span at the frames it covers; hover and click report it.
+ * axis: each motif a coloured span at the frames it covers, the lane names right of the plot;
+ * hover and click report it.
  */
 export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): MotifBand {
   ensureStyle();
   const svgSel = select(host).append('svg').attr('class', 'mg-band').attr('data-testid', 'motif-band');
+  const lanesG = svgSel.append('g');
+  const marks = svgSel.append('g').attr('class', 'mg-band-marks').attr('pointer-events', 'none');
+  const cursorLine = svgSel.append('line').attr('class', 'mg-band-cursor').attr('pointer-events', 'none');
   let motifs: Motif[] = [];
+  let base = 1;
+  let axis: TimeAxis | null = null;
   let from = 1;
   let to = 2;
   let width = host.clientWidth || 600;
   let left = 0;
-  const LABEL_W = 150;
+  let highlights: readonly { from: number; to: number }[] | null = null;
+  let cursor: number | null = null;
+  let height = LANE;
+
+  /** The mapping in use: page frame (cell centre) → x. */
+  function xOf(f: number): number {
+    if (axis) return axis.left + (f - axis.x0) * axis.k;
+    // setView's window, 1-based [from, to]: page frame f is file frame f + 1.
+    return left + ((f + 1 - from) / Math.max(1, to - from)) * (width - left);
+  }
+  function plotRange(): [number, number] {
+    return axis ? [axis.left, axis.left + axis.width] : [left, width];
+  }
+  const pixelsPerFrame = () => (axis ? axis.k : (width - left) / Math.max(1, to - from));
+
   function draw(): void {
-    svgSel.selectAll('*').remove();
+    lanesG.selectAll('*').remove();
     const lanes = LANE_ORDER.filter((l) => motifs.some((m) => m.label === l));
-    const h = Math.max(LANE, lanes.length * (LANE + 2));
-    svgSel.attr('width', width + LABEL_W).attr('height', h).attr('viewBox', `${-LABEL_W} 0 ${width + LABEL_W} ${h}`);
-    const x = (f: number) => left + ((f - from) / Math.max(1, to - from)) * (width - left);
+    height = Math.max(LANE, lanes.length * (LANE + LANE_GAP));
+    const full = Math.max(host.clientWidth, axis ? axis.left + axis.width : width);
+    svgSel.attr('width', full).attr('height', height).attr('viewBox', `0 0 ${full} ${height}`);
+    const [x0, x1] = plotRange();
+    const half = pixelsPerFrame() / 2;
     lanes.forEach((label, k) => {
-      const y = k * (LANE + 2);
-      svgSel.append('text').attr('x', -6).attr('y', y + LANE / 2).attr('text-anchor', 'end').text(label);
+      const y = k * (LANE + LANE_GAP);
+      // Lane names sit right of the plot, where the triangle keeps its legend.
+      lanesG.append('text').attr('x', x1 + 22).attr('y', y + LANE / 2).attr('text-anchor', 'start').text(motifWords(label));
       for (const m of motifs) {
-        if (m.label !== label || m.to < from || m.from > to) continue;
-        const x0 = Math.max(left, x(m.from));
-        const x1 = Math.min(width, x(m.to + 1));
-        svgSel.append('rect').attr('class', 'span').attr('x', x0).attr('y', y).attr('width', Math.max(1, x1 - x0)).attr('height', LANE)
+        if (m.label !== label) continue;
+        const a = Math.max(x0, xOf(m.from - base) - half);
+        const b = Math.min(x1, xOf(m.to - base) + half);
+        if (b <= a) continue;
+        lanesG.append('rect').attr('class', 'span').attr('x', a).attr('y', y).attr('width', Math.max(1, b - a)).attr('height', LANE)
           .attr('rx', 2).attr('fill', MOTIF_COLOURS[label])
           .attr('data-label', label)
           .on('pointerenter', () => opts.onHover?.(m))
@@ -482,12 +548,127 @@ export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): 
           .append('title').text(`${label}: frames ${m.from}–${m.to}${m.period_s ? `, period ${m.period_s.toFixed(2)} s` : ''}`);
       }
     });
+    drawMarks();
   }
+
+  function drawMarks(): void {
+    marks.selectAll('*').remove();
+    const [x0, x1] = plotRange();
+    const half = pixelsPerFrame() / 2;
+    for (const s of highlights ?? []) {
+      const a = Math.max(x0, xOf(s.from) - half);
+      const b = Math.min(x1, xOf(s.to - 1) + half);
+      if (b < x0 || a > x1 || b < a) continue;
+      marks.append('rect').attr('class', 'mg-band-hl').attr('x', a).attr('y', 0).attr('width', Math.max(2, b - a)).attr('height', height);
+    }
+    if (cursor === null || !motifs.length) { cursorLine.attr('visibility', 'hidden'); return; }
+    const x = xOf(cursor);
+    cursorLine.attr('x1', x).attr('x2', x).attr('y1', 0).attr('y2', height).attr('visibility', x >= x0 && x <= x1 ? 'visible' : 'hidden');
+  }
+
   draw();
   return {
-    setMotifs(m) { motifs = m; draw(); },
+    setMotifs(m, b = 1) { motifs = m; base = b; draw(); },
+    setAxis(a) { axis = { ...a }; draw(); },
     setView(f, t) { from = f; to = Math.max(f + 1, t); draw(); },
     setWidth(w, l = 0) { width = w; left = l; draw(); },
+    setHighlights(h) { highlights = h; drawMarks(); },
+    setCursor(f) { cursor = f; drawMarks(); },
+    svg: svgSel.node()!,
+    destroy() { svgSel.remove(); },
+  };
+}
+
+// ───────────────────────────── frames on the triangle ─────────────────────────────
+
+export interface SpanOverlay {
+  /** The triangle's viewport (from its 'view' event) and clip length. */
+  setViewport(vp: Viewport, n: number): void;
+  /**
+   * Spans of page frames [from, to) to light up: each its own sub-triangle and a mark on the
+   * time axis; `pairs` also marks where the spans meet each other in the plot — cells for the
+   * visits of a state, ridges (parallel, or across the axis for a reversed traversal) for the
+   * traversals of a path.
+   */
+  setSpans(spans: readonly { from: number; to: number; backward?: boolean }[] | null, pairs?: 'cells' | 'ridges' | null): void;
+  readonly svg: SVGSVGElement;
+  destroy(): void;
+}
+
+/** Pairs drawn at most (n spans have n(n−1)/2). */
+const MAX_PAIRS = 400;
+
+/**
+ * A layer over the triangle's plot (`.tri-plot`) for several highlighted spans at once: the
+ * frames of a hovered motion-graph state or path. Reads back as data-spans="from-to …".
+ */
+export function mountSpanOverlay(plot: HTMLElement): SpanOverlay {
+  const svgSel = select(plot).append('svg')
+    .attr('class', 'tri-overlay mg-spans')
+    .attr('aria-hidden', 'true')
+    .attr('data-testid', 'triangle-highlights')
+    .attr('data-spans', '');
+  const clipId = `mg-spans-clip-${Math.random().toString(36).slice(2, 8)}`;
+  const clipRect = svgSel.append('defs').append('clipPath').attr('id', clipId).append('rect');
+  const inner = svgSel.append('g').attr('clip-path', `url(#${clipId})`);
+  const axisMarks = svgSel.append('g');
+  let vp: Viewport | null = null;
+  let n = 0;
+  let spans: readonly { from: number; to: number; backward?: boolean }[] = [];
+  let pairs: 'cells' | 'ridges' | null = null;
+  const M = PLOT_MARGIN;
+
+  function pt(x: number, h: number): string {
+    const p = toScreen(vp!, x, h);
+    return `${(p.px + M.left).toFixed(1)},${(p.py + M.top).toFixed(1)}`;
+  }
+
+  function draw(): void {
+    inner.selectAll('*').remove();
+    axisMarks.selectAll('*').remove();
+    svgSel.attr('data-spans', spans.map((s) => `${s.from}-${s.to}`).join(' '));
+    if (!vp || n === 0) return;
+    svgSel.attr('width', M.left + vp.width + M.right).attr('height', M.top + vp.height + M.bottom);
+    clipRect.attr('x', M.left).attr('y', M.top).attr('width', vp.width).attr('height', vp.height);
+    const clamp = (s: { from: number; to: number }) => ({ a: Math.max(0, s.from), b: Math.min(n, s.to) - 1 });
+    for (const s of spans) {
+      const { a, b } = clamp(s);
+      if (b < a) continue;
+      inner.append('path').attr('class', 'mg-span-tri').attr('d', `M${pt(a - 0.5, 0)}L${pt(b + 0.5, 0)}L${pt((a + b) / 2, (b - a + 1) / 2)}Z`);
+      // A mark under the axis: visible however small the sub-triangle is on screen.
+      const x0 = Math.max(0, toScreen(vp, a - 0.5, 0).px);
+      const x1 = Math.min(vp.width, toScreen(vp, b + 0.5, 0).px);
+      if (x1 < 0 || x0 > vp.width) continue;
+      axisMarks.append('rect').attr('class', 'mg-span-axis')
+        .attr('x', M.left + x0 - (x1 - x0 < 3 ? 1.5 : 0)).attr('y', M.top + vp.height + 1)
+        .attr('width', Math.max(3, x1 - x0)).attr('height', 4);
+    }
+    if (!pairs || spans.length < 2) return;
+    let drawn = 0;
+    for (let p = 0; p < spans.length && drawn < MAX_PAIRS; p++) {
+      for (let q = p + 1; q < spans.length && drawn < MAX_PAIRS; q++, drawn++) {
+        const P = clamp(spans[p]!);
+        const Q = clamp(spans[q]!);
+        if (pairs === 'cells') {
+          const i = (P.a + P.b) / 2;
+          const j = (Q.a + Q.b) / 2;
+          const c = toScreen(vp, (i + j) / 2, Math.abs(j - i) / 2);
+          inner.append('circle').attr('class', 'mg-span-pair').attr('cx', c.px + M.left).attr('cy', c.py + M.top).attr('r', 4);
+        } else {
+          // Same direction: the ridge runs parallel to the axis, (a_p, a_q) → (b_p, b_q);
+          // one of them reversed: it crosses it, (a_p, b_q) → (b_p, a_q).
+          const rev = !!spans[p]!.backward !== !!spans[q]!.backward;
+          const [i0, j0, i1, j1] = rev ? [P.a, Q.b, P.b, Q.a] : [P.a, Q.a, P.b, Q.b];
+          inner.append('path').attr('class', 'mg-span-ridge')
+            .attr('d', `M${pt((i0 + j0) / 2, Math.abs(j0 - i0) / 2)}L${pt((i1 + j1) / 2, Math.abs(j1 - i1) / 2)}`);
+        }
+      }
+    }
+  }
+
+  return {
+    setViewport(v, count) { vp = { ...v }; n = count; draw(); },
+    setSpans(s, p = null) { spans = s ?? []; pairs = p; draw(); },
     svg: svgSel.node()!,
     destroy() { svgSel.remove(); },
   };
