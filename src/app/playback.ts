@@ -18,7 +18,8 @@ export function startPlayback(store: Store<AppState>, current: (s: AppState) => 
     if (!s.playing || !clip) return;
     // Resynchronise when someone else moved the cursor.
     if (Math.floor(t) !== s.cursor) t = s.cursor;
-    const dt = Math.min(0.25, (now - last) / 1000);
+    // A frame timestamp can precede the moment playback started: never step backwards.
+    const dt = Math.max(0, Math.min(0.25, (now - last) / 1000));
     last = now;
     t += dt * clip.fps * s.speed;
     if (t >= clip.nFrames) t %= clip.nFrames;

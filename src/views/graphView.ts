@@ -242,7 +242,7 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       <button type="button" data-testid="graph-svg">SVG</button>
     </div>
     <form class="mg-controls" data-testid="graph-thresholds">
-      <label title="Proximity: two states count as the same when their joints differ by about this angle (Z ≥ ½)">θ½ <input type="number" name="thetaHalf" min="1" max="60" step="0.5">°</label>
+      <label title="Proximity: two states count as the same when their joints differ by about this angle (Z ≥ ½); separate from the plot's colour θ½">proximity θ½ <input type="number" name="thetaHalf" min="1" max="60" step="0.5">°</label>
       <label title="A pose is symmetric when it differs from its mirror by less than this">θs <input type="number" name="thetaS" min="0.5" max="60" step="0.5">°</label>
       <label title="Shortest dwell that counts as stillness">stillness ≥ <input type="number" name="minStillness" min="0.05" max="10" step="0.05"> s</label>
       <label title="States closer than this are one node of the graph">cluster <input type="number" name="clusterTolerance" min="1" max="60" step="0.5">°</label>

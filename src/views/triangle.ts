@@ -313,6 +313,9 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
       vp = resizeViewport(vp, w, h, source.n);
       const s = overviewStep(source.n, w, h, dpr);
       if (s !== ovStep) { ovStep = s; startOverview(false); }
+      // Views aligned with the plot's time axis (speed track, motif band, highlights) follow.
+      const v = visibleRange(vp, source.n);
+      emit('view', { from: Math.max(0, Math.floor(v.x0)), to: Math.min(source.n, Math.ceil(v.x1)), viewport: vp });
     } else {
       vp = { ...vp, width: w, height: h };
     }
