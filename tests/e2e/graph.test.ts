@@ -197,7 +197,7 @@ describe('the motion graph of the demo clips', () => {
     await s.page.waitForFunction(() => document.querySelector('[data-testid="play"]')!.getAttribute('aria-pressed') === 'false');
     expect(Math.min(...seen)).toBeGreaterThanOrEqual(from - 1);
     expect(new Set(seen).size).toBeGreaterThan(2);
-    expect(await figureFrame(s.page)).toBe(to - 1);
+    await expect.poll(() => figureFrame(s.page), { timeout: 5_000 }).toBe(to - 1);
   });
 
   it('moves the cursor to a motif clicked in the band', async () => {
@@ -206,7 +206,8 @@ describe('the motion graph of the demo clips', () => {
     const from = Number(/frames (\d+)–/.exec(title)![1]);
     await rect.click();
     await s.page.waitForFunction((f) => (document.querySelector('[data-testid="scrubber"]') as HTMLInputElement).value === String(f), from - 1);
-    expect(await figureFrame(s.page)).toBe(from - 1);
+    // the figure redraws on its next animation frame
+    await expect.poll(() => figureFrame(s.page), { timeout: 5_000 }).toBe(from - 1);
   });
 
   it('keeps the motifs on the plot\'s time axis when it is zoomed and panned', async () => {
