@@ -2,7 +2,7 @@
  * Where the shared real data lives: env PP_DATA_DIR, else ../shared/data from the project
  * root. Tests that need it use `describeData`, which skips with a clear message when absent.
  */
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe } from 'vitest';
@@ -25,3 +25,12 @@ export function readData(...parts: string[]): string {
 
 /** describe() that skips, saying why, when the shared data folder is absent. */
 export const describeData: typeof describe = (HAS_DATA ? describe : describe.skip) as typeof describe;
+
+/**
+ * Files in a data folder ending with `ext`; empty when the data is absent (describe.skip still
+ * runs its body to collect tests, so listings must not throw).
+ */
+export function listData(ext: string, ...parts: string[]): string[] {
+  if (!HAS_DATA) return [];
+  return readdirSync(dataPath(...parts)).filter((f) => f.endsWith(ext)).sort();
+}

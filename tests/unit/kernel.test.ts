@@ -3,7 +3,7 @@
  * the plain-TypeScript reference, on random and real CMU Ψ; and the worker pool on Node's
  * worker_threads with the same .wasm.
  */
-import { readdirSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { parseAmc } from '../../src/mocap/amc';
 import { parseAsf } from '../../src/mocap/asf';
@@ -15,7 +15,7 @@ import { createSimilarityPoolNode, distanceMatrices, loadSimilarityKernelNode } 
 import type { SimilarityPool } from '../../src/similarity/pool';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { tileShape, type TileRequest } from '../../src/similarity/tile';
-import { dataPath, describeData, readData } from '../dataDir';
+import { dataPath, describeData, listData, readData } from '../dataDir';
 
 const TOL = 1e-6;
 /** The thesis's 15 joints: 7 axial, then lfemur ltibia lhumerus lradius, rfemur … */
@@ -261,7 +261,7 @@ describeData('WASM kernel on real CMU data', () => {
     expectMatchesReference(kernel, s, { i0: 100, i1: 415, j0: 0, j1: 207, step: 5 });
   });
 
-  const files = readdirSync(dataPath('vectors')).filter((f) => f.endsWith('.json')).sort();
+  const files = listData('.json', 'vectors');
   it('finds the four vector files', () => expect(files.length).toBeGreaterThanOrEqual(4));
   it.each(files)('%s: D and D* of the listed pairs to 1e-6', (f) => {
     const v = JSON.parse(readData('vectors', f)) as Vectors;

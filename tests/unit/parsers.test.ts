@@ -1,4 +1,3 @@
-import { readdirSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { parseAsf } from '../../src/mocap/asf';
 import { AmcParser, parseAmc } from '../../src/mocap/amc';
@@ -7,7 +6,7 @@ import { parseBvh } from '../../src/mocap/bvh';
 import { bodyState } from '../../src/mocap/state';
 import { jointPositions } from '../../src/mocap/kinematics';
 import { scanNumbers } from '../../src/mocap/numbers';
-import { dataPath, describeData, readData } from '../dataDir';
+import { dataPath, describeData, listData, readData } from '../dataDir';
 
 describe('number scanner', () => {
   it('reads the shapes CMU files use, exactly as Number() does', () => {
@@ -30,7 +29,7 @@ describe('number scanner', () => {
 });
 
 describeData('ASF on every real CMU skeleton', () => {
-  const files = readdirSync(dataPath('cmu', 'asf')).filter((f) => f.endsWith('.asf'));
+  const files = listData('.asf', 'cmu', 'asf');
   it.each(files)('%s', (f) => {
     const sk = parseAsf(readData('cmu', 'asf', f), f);
     expect(sk.bones.length).toBe(31); // root + 30 bones

@@ -1,7 +1,6 @@
 /**
  * Ψ, D and D* against the independently computed reference vectors in shared/data/vectors.
  */
-import { readdirSync } from 'node:fs';
 import { expect, it } from 'vitest';
 import { parseAsf } from '../../src/mocap/asf';
 import { parseAmc } from '../../src/mocap/amc';
@@ -10,7 +9,7 @@ import { parseBvh } from '../../src/mocap/bvh';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../../src/mocap/state';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { medianUpper } from '../../src/similarity/sensitivity';
-import { dataPath, describeData, readData } from '../dataDir';
+import { dataPath, describeData, listData, readData } from '../dataDir';
 
 interface Vectors {
   source: string;
@@ -39,7 +38,7 @@ function stateFor(v: Vectors): BodyState {
 }
 
 describeData('reference vectors', () => {
-  const files = readdirSync(dataPath('vectors')).filter((f) => f.endsWith('.json'));
+  const files = listData('.json', 'vectors');
   it('are present', () => expect(files.length).toBeGreaterThanOrEqual(4));
   it.each(files)('%s: Ψ to 1e-9, D and D* to 1e-6, median D', (f) => {
     const v = JSON.parse(readData('vectors', f)) as Vectors;
