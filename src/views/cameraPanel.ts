@@ -740,15 +740,21 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     root.dataset.background = 'none';
     setState('live');
     say('Step out of view and press "Capture background".');
+    if (!(await pipelineReady(ready))) return;
+    session!.reset();
+    scheduleFrame();
+  }
+
+  /** Waits for the worker and session; on failure says why and leaves the panel in its error state. */
+  async function pipelineReady(ready: Promise<unknown>): Promise<boolean> {
     try {
       await ready;
+      return true;
     } catch (e) {
       setState('error');
       say(`The mask pipeline could not start: ${String(e)}`, true);
-      return;
+      return false;
     }
-    session!.reset();
-    scheduleFrame();
   }
 
   async function openVideo(file: File): Promise<void> {
@@ -779,13 +785,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
       say(`${file.name}: this browser cannot decode the video (${(e as Error).message}). Try a webm (VP8/VP9) file.`, true);
       return;
     }
-    try {
-      await ready;
-    } catch (e) {
-      setState('error');
-      say(`The mask pipeline could not start: ${String(e)}`, true);
-      return;
-    }
+    if (!(await pipelineReady(ready))) return;
     session!.reset();
     // The background: per-pixel median of frames spread over the clip (a moving person is an
     // outlier at every pixel); recapture from a paused empty frame with the button if needed.
