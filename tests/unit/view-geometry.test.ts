@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
-  cellAt, cellCentre, clampViewport, fitViewport, pairTransform, panBy, stepForScale, toPlot, toScreen,
+  cellAt, cellCentre, clampViewport, fitViewport, pairTransform, resizeViewport, panBy, stepForScale, toPlot, toScreen,
   visibleRange, zoomAt, zoomLimits, type Viewport,
 } from '../../src/views/triangleGeometry';
 
@@ -135,5 +135,20 @@ describe('triangle geometry', () => {
       expect(s * k).toBeLessThanOrEqual(1);
       expect(2 * s * k).toBeGreaterThan(1);
     }
+  });
+});
+
+describe('resizing the plot', () => {
+  it('keeps a whole-clip view whole, even from a tiny hidden layout', () => {
+    const n = 251;
+    const hidden = fitViewport(n, 60, 40);
+    expect(resizeViewport(hidden, 1000, 500, n)).toEqual(fitViewport(n, 1000, 500));
+  });
+  it('keeps a zoomed view zoomed by the same factor over the fit', () => {
+    const n = 1000;
+    const fit = fitViewport(n, 800, 400);
+    const zoomed = { ...fit, k: fit.k * 4 };
+    const r = resizeViewport(zoomed, 400, 200, n);
+    expect(r.k / fitViewport(n, 400, 200).k).toBeCloseTo(4, 6);
   });
 });
