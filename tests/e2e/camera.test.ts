@@ -392,8 +392,18 @@ describe('camera panel with the fake webcam', () => {
       // In the full page the camera panel sits below the fold: bring the plot on screen first.
       await page.locator('[data-testid="camera-live-plot"]').scrollIntoViewIfNeeded();
       const box = (await page.locator('[data-testid="camera-live-plot"]').boundingBox())!;
-      await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.7);
-      await expect.poll(() => page.textContent('[data-testid="camera-hover"]')).toMatch(/frames \d+ .* and \d+ .*Z\*/s);
+      // Glide in from outside the plot so the canvas sees real pointer moves (a move to where
+      // the pointer already is dispatches nothing), over a few points inside the triangle.
+      const hoverText = () => page.textContent('[data-testid="camera-hover"]');
+      const paired = /frames \d+ .* and \d+ .*Z\*/s;
+      for (const [fx, fy] of [[0.5, 0.7], [0.5, 0.9], [0.4, 0.85], [0.6, 0.8]] as const) {
+        await page.mouse.move(box.x - 10, box.y + box.height + 10);
+        await page.mouse.move(box.x + box.width * fx, box.y + box.height * fy, { steps: 6 });
+        if (paired.test((await hoverText()) ?? '')) break;
+        await page.waitForTimeout(200);
+        if (paired.test((await hoverText()) ?? '')) break;
+      }
+      await expect.poll(hoverText).toMatch(paired);
       const drawn = await page.evaluate(() => {
         const c = document.querySelector<HTMLCanvasElement>('[data-testid="hover-i"]')!;
         const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
