@@ -11,6 +11,7 @@
  */
 import type { MotifLabel, Ridge } from './types';
 import type { Matrices, TurningPoint } from './signals';
+import { median as medianOf } from '../similarity/sensitivity';
 
 export interface Span { label: MotifLabel; a: number; b: number; period?: number /* frames */ }
 
@@ -61,11 +62,10 @@ function reversalCount(n: number, tps: TurningPoint[], mirrored: boolean): Uint1
   return c;
 }
 
+/** Median of the finite values; undefined when there are none (no ridge, no period). */
 function median(values: number[]): number | undefined {
-  const v = values.filter(Number.isFinite).sort((x, y) => x - y);
-  if (v.length === 0) return undefined;
-  const m = v.length >> 1;
-  return v.length % 2 ? v[m]! : (v[m - 1]! + v[m]!) / 2;
+  const v = values.filter(Number.isFinite);
+  return v.length === 0 ? undefined : medianOf(v);
 }
 
 /** Runs of equal non-zero codes, with gaps of up to `gap` frames bridged. */

@@ -44,17 +44,9 @@ export const DEFAULT_THRESHOLDS: Readonly<GraphThresholds> = Object.freeze({
   minRidge: 0.25,
 });
 
-const DEG = Math.PI / 180;
-
-/** Per-joint distance of a rotation difference of `deg` degrees: 1 − cos(θ/2). */
-export function angleToDistance(deg: number): number {
-  return 1 - Math.cos((deg * DEG) / 2);
-}
-
-/** The angle (degrees) whose per-joint distance is d. */
-export function distanceToAngle(d: number): number {
-  return (2 * Math.acos(Math.min(1, Math.max(-1, 1 - d)))) / DEG;
-}
+// One conversion between angles and distances for the whole project (plot sensitivity and
+// graph thresholds alike).
+export { distanceOfAngle as angleToDistance, angleOfDistance as distanceToAngle } from '../similarity/sensitivity';
 
 /** Merges user options over the defaults and rejects nonsense with a clear message. */
 export function resolveThresholds(options?: Partial<GraphThresholds>): GraphThresholds {

@@ -20,11 +20,9 @@ export function jointPositions(clip: Clip, frame?: number): Float32Array {
       const L = readQuat(clip.rotations, (f * nj + j) * 4);
       if (joint.parent < 0) {
         G[j] = L;
+        // The root sits at its position track (a BVH root's OFFSET is already in it).
         const r = clip.rootPosition;
-        const base: [number, number, number] = [r[f * 3]! * s, r[f * 3 + 1]! * s, r[f * 3 + 2]! * s];
-        P[j] = clip.segmentConvention === 'self'
-          ? base
-          : base; // a BVH root's OFFSET is already part of its position channels
+        P[j] = [r[f * 3]! * s, r[f * 3 + 1]! * s, r[f * 3 + 2]! * s];
         continue;
       }
       const gp = G[joint.parent]!;

@@ -5,8 +5,6 @@
 export type Quat = [number, number, number, number];
 export type Vec3 = [number, number, number];
 
-export const IDENTITY: Readonly<Quat> = [1, 0, 0, 0];
-
 export function qmul(a: Readonly<Quat>, b: Readonly<Quat>): Quat {
   const [aw, ax, ay, az] = a;
   const [bw, bx, by, bz] = b;

@@ -145,8 +145,3 @@ export function selectFrames(s: BodyState, from: number, to: number, step = 1): 
   };
   return { ...s, fps: s.fps / step, nFrames: idx.length, psi: pick(s.psi, J * 4), heading: pick(s.heading, 1), rootXZ: pick(s.rootXZ, 2), rootY: pick(s.rootY, 1) };
 }
-
-/** Ψ as float32 for the kernels. */
-export function psiFloat32(psi: Float64Array): Float32Array {
-  return Float32Array.from(psi);
-}
