@@ -4,7 +4,7 @@
  */
 import { InputError, assertText } from './errors';
 import { scanNumbers, tokenAt, type ScanResult } from './numbers';
-import { canonicalName, findTwins } from './names';
+import { canonicalNames, findTwins } from './names';
 import { qaxis, qmul, writeQuat, type Quat } from './quat';
 import type { Clip, Joint, Progress } from './types';
 
@@ -207,9 +207,10 @@ export function parseBvh(text: string, file = 'motion.bvh', opts: BvhOptions = {
   }
   const names = joints.map((j) => j.name);
   const { twin, side } = findTwins(names);
+  const canonical = canonicalNames(names);
   const clipJoints: Joint[] = joints.map((j, i) => ({
     name: j.name,
-    canonical: j.endSite ? null : canonicalName(j.name, i === 0),
+    canonical: j.endSite ? null : canonical[i]!,
     parent: j.parent,
     segment: j.offset,
     side: side[i]!,

@@ -5,7 +5,7 @@
 import type { AsfSkeleton } from './asf';
 import type { AmcMotion } from './amc';
 import type { Clip, Joint } from './types';
-import { canonicalName, findTwins } from './names';
+import { canonicalNames, findTwins } from './names';
 import { qconj, qeuler, qmul, writeQuat, type Quat } from './quat';
 import type { Axis } from './asf';
 
@@ -15,9 +15,10 @@ export const CMU_FPS = 120;
 export function jointsFromAsf(sk: AsfSkeleton): Joint[] {
   const names = sk.bones.map((b) => b.name);
   const { twin, side } = findTwins(names);
+  const canonical = canonicalNames(names);
   return sk.bones.map((b, i) => ({
     name: b.name,
-    canonical: canonicalName(b.name, i === 0),
+    canonical: canonical[i]!,
     parent: b.parent,
     segment: [b.length * b.direction[0], b.length * b.direction[1], b.length * b.direction[2]],
     side: side[i]!,

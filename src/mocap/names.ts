@@ -38,13 +38,37 @@ const DAZ: Record<string, string> = {
 };
 
 /**
- * Canonical (CMU ASF) name for a file's joint name, or null when unknown. The root of the
- * file maps to `root` whatever it is called.
+ * cgspeed's 3ds Max-friendly release: joints named after where they sit (LeftHip, LeftKnee …),
+ * so `LeftShoulder` is the upper arm here, while in the "Hips" release it is the clavicle.
  */
-export function canonicalName(name: string, isRoot: boolean): string | null {
-  if (isRoot) return 'root';
-  if (CMU_BONES.includes(name)) return name;
-  return CGSPEED[name] ?? DAZ[name] ?? null;
+const MAX3DS: Record<string, string> = {
+  Hips: 'root', lowerback: 'lowerback', Chest: 'upperback', Chest2: 'thorax', lowerneck: 'lowerneck', Neck: 'upperneck', Head: 'head',
+  LHipJoint: 'lhipjoint', LeftHip: 'lfemur', LeftKnee: 'ltibia', LeftAnkle: 'lfoot', LeftToe: 'ltoes',
+  LeftCollar: 'lclavicle', LeftShoulder: 'lhumerus', LeftElbow: 'lradius', LeftWrist: 'lwrist', lhand: 'lhand', LFingers: 'lfingers', LThumb: 'lthumb',
+  RHipJoint: 'rhipjoint', RightHip: 'rfemur', RightKnee: 'rtibia', RightAnkle: 'rfoot', RightToe: 'rtoes',
+  RightCollar: 'rclavicle', RightShoulder: 'rhumerus', RightElbow: 'rradius', RightWrist: 'rwrist', rhand: 'rhand', RFingers: 'rfingers', RThumb: 'rthumb',
+};
+
+/**
+ * The release a file's joint names come from: the same name means different bones in
+ * different releases, so the whole list decides.
+ */
+function releaseOf(names: readonly string[]): Record<string, string> {
+  if (names.includes('LeftCollar') || names.includes('LeftHip')) return MAX3DS;
+  if (names.includes('lThigh') || names.includes('hip')) return DAZ;
+  return CGSPEED;
+}
+
+/**
+ * Canonical (CMU ASF) names for a file's joints, or null for those the model does not know.
+ * The first joint is the root, whatever it is called.
+ */
+export function canonicalNames(names: readonly string[]): (string | null)[] {
+  const release = releaseOf(names);
+  return names.map((name, i) => {
+    if (i === 0) return 'root';
+    return release[name] ?? (CMU_BONES.includes(name) ? name : null);
+  });
 }
 
 const SIDE_PATTERNS: Array<{ re: RegExp; side: Side; swap: (m: RegExpExecArray, s: string) => string }> = [

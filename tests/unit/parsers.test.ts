@@ -6,6 +6,7 @@ import { parseBvh } from '../../src/mocap/bvh';
 import { bodyState } from '../../src/mocap/state';
 import { jointPositions } from '../../src/mocap/kinematics';
 import { scanNumbers } from '../../src/mocap/numbers';
+import { THESIS_JOINTS } from '../../src/mocap/names';
 import { dataPath, describeData, listData, readData } from '../dataDir';
 
 describe('number scanner', () => {
@@ -106,10 +107,65 @@ describeData('BVH releases', () => {
     expect(r.clip.nFrames).toBe(472 - r.trimmed);
   });
   it('trims nothing from a release without a T-pose (131_01 3dsMax, 16_15 IMUSim)', () => {
-    expect(parseBvh(readData('cmu', 'bvh', '131_01.max.bvh'), '131_01.max.bvh').trimmed).toBe(0);
+    const max = parseBvh(readData('cmu', 'bvh', '131_01.max.bvh'), '131_01.max.bvh');
+    expect(max.trimmed).toBe(0);
+    expect(bodyState(max.clip).joints).toEqual([...THESIS_JOINTS]);
     const imu = parseBvh(readData('cmu', 'bvh', '16_15.imusim.bvh'), '16_15.imusim.bvh');
     expect(imu.trimmed).toBe(0);
     expect(bodyState(imu.clip).joints.length).toBe(15);
+  });
+  // Left and right, against the AMC of the same trial. The whole-body D and D* cannot tell (a
+  // left/right swap is an isometry of both), nor can Ψ itself (each release has its own rest
+  // pose); what a release cannot change is how far each bone turns between two moments:
+  // d_j(a, b) = 1 − |q_a · q_b| is the same whatever constant rest rotation multiplies q.
+  // So the BVH's "lfemur" must turn, frame pair by frame pair, as the AMC's lfemur does, not as
+  // its rfemur. Frame offsets from the data's manifest: the Daz and cgspeed "Hips" releases
+  // prepend one T-pose row, the 3ds Max release and the IMUSim conversion none.
+  const pairs = [
+    { bvh: '16_15.daz.bvh', asf: '16', amc: '16_15', prepended: 1 },
+    { bvh: '07_03.daz.bvh', asf: '07', amc: '07_03', prepended: 1 },
+    { bvh: '05_01.daz.bvh', asf: '05', amc: '05_01', prepended: 1 },
+    { bvh: '131_01.max.bvh', asf: '131', amc: '131_01', prepended: 0 },
+    { bvh: '16_15.imusim.bvh', asf: '16', amc: '16_15', prepended: 0 },
+    { bvh: '01_01.bvh', asf: '01', amc: '01_01', prepended: 1 },
+  ];
+  const SIDED = ['lfemur', 'ltibia', 'lhumerus', 'lradius', 'rfemur', 'rtibia', 'rhumerus', 'rradius'];
+  it.each(pairs)('$bvh keeps left and right: each sided bone turns as the AMC\'s bone of that name', ({ bvh, asf, amc, prepended }) => {
+    const b = parseBvh(readData('cmu', 'bvh', bvh), bvh);
+    const sb = bodyState(b.clip);
+    const sk = parseAsf(readData('cmu', 'asf', `${asf}.asf`), `${asf}.asf`);
+    const sa = bodyState(clipFromAmc(sk, parseAmc(readData('cmu', 'amc', `${amc}.amc`), sk, `${amc}.amc`)));
+    const q = (s: typeof sa, f: number, j: number) => s.psi.subarray((f * s.joints.length + j) * 4, (f * s.joints.length + j) * 4 + 4);
+    const turn = (s: typeof sa, f: number, g: number, j: number) => {
+      const u = q(s, f, j);
+      const v = q(s, g, j);
+      return 1 - Math.abs(u[0]! * v[0]! + u[1]! * v[1]! + u[2]! * v[2]! + u[3]! * v[3]!);
+    };
+    // AMC frame index of each BVH frame (its MOTION row, less the prepended rows).
+    const amcFrame = (k: number) => b.clip.frameNumbers[k]! - 1 - prepended;
+    for (const name of SIDED) {
+      const twinName = (name[0] === 'l' ? 'r' : 'l') + name.slice(1);
+      const jb = sb.joints.indexOf(name);
+      const ja = sa.joints.indexOf(name);
+      const jt = sa.joints.indexOf(twinName);
+      expect(jb, `${bvh} maps a joint onto ${name}`).toBeGreaterThanOrEqual(0);
+      expect(sb.side[jb], `${bvh} ${name}`).toBe(name[0] === 'l' ? 'left' : 'right');
+      let same = 0;
+      let crossed = 0;
+      let pairsSeen = 0;
+      for (let k = 0; k + 40 < sb.nFrames; k += 3) {
+        const fa = amcFrame(k);
+        const ga = amcFrame(k + 40);
+        if (fa < 0 || ga >= sa.nFrames) continue;
+        const db = turn(sb, k, k + 40, jb);
+        same += Math.abs(db - turn(sa, fa, ga, ja));
+        crossed += Math.abs(db - turn(sa, fa, ga, jt));
+        pairsSeen++;
+      }
+      expect(pairsSeen).toBeGreaterThan(100);
+      expect(same / pairsSeen, `${bvh} ${name}: follows the AMC's ${name} (${(same / pairsSeen).toExponential(2)}) rather than its ${twinName} (${(crossed / pairsSeen).toExponential(2)})`)
+        .toBeLessThan(0.3 * (crossed / pairsSeen));
+    }
   });
   it('keeps the T-pose when trimming is off, and --from/--to pick MOTION rows', () => {
     const text = readData('cmu', 'bvh', '01_01.bvh');
