@@ -11,7 +11,8 @@ import { encodePng } from './png';
 import { InputError } from '../mocap/errors';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../mocap/state';
 import { npyHeader, float32Bytes } from '../similarity/npy';
-import { autoThetaHalf, betaFromThetaHalf, medianUpper, symmetricThreshold, THETA_SYMMETRIC_DEFAULT } from '../similarity/sensitivity';
+import { autoSensitivity, autoThetaRequest, betaFromThetaHalf, symmetricThreshold, THETA_SYMMETRIC_DEFAULT } from '../similarity/sensitivity';
+import { tileShape } from '../similarity/tile';
 import { stateDistance } from '../similarity/reference';
 import { rasterTriangle } from '../similarity/triangleRaster';
 import { createDistanceEngine, type DistanceEngine } from './engine';
@@ -77,9 +78,14 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
   engine.tile({ i0: 0, i1: N, j0: 0, j1: N, step: ovStep }, D, Dstar);
   timings.similarity_ms = now() - t;
 
-  const medianD = medianUpper(D, n);
+  // Automatic θ½ on the same grid of pairs the page reads (src/similarity/sensitivity.ts).
+  const autoGrid = autoThetaRequest(N);
+  const autoRows = tileShape(autoGrid).rows;
+  const gridD = new Float32Array(autoRows * autoRows);
+  engine.tile(autoGrid, gridD, new Float32Array(autoRows * autoRows));
+  const { medianD, thetaHalf: thetaHalfOfMedian } = autoSensitivity(gridD, autoRows);
   const thetaHalfAuto = args.thetaHalf === undefined;
-  const thetaHalf = args.thetaHalf ?? autoThetaHalf(medianD);
+  const thetaHalf = args.thetaHalf ?? thetaHalfOfMedian;
   const beta = betaFromThetaHalf(thetaHalf);
   const thetaS = args.thetaSymmetric ?? THETA_SYMMETRIC_DEFAULT;
   const symThreshold = symmetricThreshold(thetaS);

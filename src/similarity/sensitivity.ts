@@ -1,5 +1,8 @@
+import type { TileRequest } from './tile';
+
 /**
- * Sensitivity β as a joint angle a person understands (MATH.md §4): θ½ is the typical
+ * Sensitivity β as a joint angle a person understands (docs/conventions.md, "Distances and
+ * similarities"): θ½ is the typical
  * joint-angle difference at which Z = ½. A joint rotated by θ from another has
  * d = 1 − cos(θ/2), so β = ln 2 / (1 − cos(θ½ / 2)).
  */
@@ -30,6 +33,34 @@ export const THETA_HALF_MAX = 45;
 export function autoThetaHalf(medianD: number): number {
   if (!Number.isFinite(medianD) || medianD <= 0) return THETA_HALF_MIN;
   return Math.min(THETA_HALF_MAX, Math.max(THETA_HALF_MIN, angleOfDistance(medianD)));
+}
+
+/** Frames of the grid automatic θ½ reads at most: every k-th frame of a longer clip. */
+export const AUTO_THETA_FRAMES = 512;
+/** Pairs of that grid the median is read from at most: a deterministic sample beyond. */
+export const AUTO_THETA_PAIRS = 32_768;
+
+/**
+ * The tile of D that automatic θ½ is read from: every k-th frame of an n-frame clip against
+ * every k-th frame, k the smallest stride giving at most AUTO_THETA_FRAMES of them. The page
+ * and the command line both ask their kernel for exactly this tile, so they agree.
+ */
+export function autoThetaRequest(nFrames: number): TileRequest {
+  const step = Math.max(1, Math.ceil(nFrames / AUTO_THETA_FRAMES));
+  return { i0: 0, i1: nFrames, j0: 0, j1: nFrames, step };
+}
+
+export interface AutoSensitivity {
+  /** The median of D over the grid's pairs i < j (sampled beyond AUTO_THETA_PAIRS). */
+  medianD: number;
+  /** Its angle, clamped to [THETA_HALF_MIN, THETA_HALF_MAX] degrees. */
+  thetaHalf: number;
+}
+
+/** Automatic θ½ from D on the autoThetaRequest grid (rows × rows, row-major). */
+export function autoSensitivity(D: Float32Array | Float64Array, rows: number): AutoSensitivity {
+  const medianD = medianUpper(D, rows, AUTO_THETA_PAIRS);
+  return { medianD, thetaHalf: autoThetaHalf(medianD) };
 }
 
 /** Default θ_s separating symmetric poses (jumping jacks ≈ 0.004) from walking (≈ 0.013). */

@@ -22,7 +22,7 @@
 import { axisBottom, axisLeft, axisTop, scaleLinear, select, type Selection } from 'd3';
 import type { TileRequest } from '../similarity/tile';
 import { encodeNpy } from '../similarity/npy';
-import { autoThetaHalf, betaFromThetaHalf, medianUpper } from '../similarity/sensitivity';
+import { autoSensitivity, autoThetaRequest, betaFromThetaHalf } from '../similarity/sensitivity';
 import { ColourLut, colourValues, legendColour, type Channels, type SourceKind } from './colour';
 import {
   cellAt, centreOn, clampViewport, fitViewport, pairTransform, panBy, resizeViewport, toScreen, visibleRange,
@@ -350,15 +350,15 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   async function probeTheta(src: TriangleSource, gen: number): Promise<void> {
-    // The median of D over i < j from a uniform grid of pairs: enough for a robust statistic.
-    const step = Math.max(1, Math.ceil(src.n / 256));
+    // The same grid of pairs and the same rule as the command line (src/similarity/sensitivity.ts).
     const ctl = new AbortController();
     probeAbort = ctl;
     probing = true;
     try {
-      const r = await src.tile({ i0: 0, i1: src.n, j0: 0, j1: src.n, step }, ctl.signal);
+      const r = await src.tile(autoThetaRequest(src.n), ctl.signal);
       if (gen !== generation) return;
-      thetaAutoValue = autoThetaHalf(medianUpper(r.a, r.rows));
+      thetaAutoValue = autoSensitivity(r.a, r.rows).thetaHalf;
+      plot.dataset.thetaAuto = String(thetaAutoValue);
       emit('theta', { degrees: currentTheta(), auto: thetaMode === 'auto' });
       rebuildLut();
     } catch (err) {

@@ -97,13 +97,21 @@ describe('WASM kernel on random Ψ', () => {
     for (const t of tiles) expectMatchesReference(kernel, st, t);
   });
 
-  it('gives empty outputs for empty tiles', () => {
+  it('writes nothing for empty tiles, and the next tile is still right', () => {
     const st = { psi: randomPsi(10, 15, 1), twin: TWIN15, weights: equal15 };
     kernel.setState(st);
-    const D = new Float32Array(0);
-    expect(() => kernel.tile({ i0: 4, i1: 4, j0: 0, j1: 10 }, D, D)).not.toThrow();
+    expect(tileShape({ i0: 4, i1: 4, j0: 0, j1: 10 })).toEqual({ rows: 0, cols: 10 });
     expect(tileShape({ i0: 0, i1: 10, j0: 6, j1: 6 })).toEqual({ rows: 10, cols: 0 });
-    expect(() => kernel.tile({ i0: 0, i1: 10, j0: 6, j1: 6 }, D, D)).not.toThrow();
+    // Zero-length outputs are enough for an empty tile; larger ones are left untouched.
+    kernel.tile({ i0: 4, i1: 4, j0: 0, j1: 10 }, new Float32Array(0), new Float32Array(0));
+    const D = new Float32Array(8).fill(-7);
+    const Dstar = new Float32Array(8).fill(-9);
+    for (const req of [{ i0: 4, i1: 4, j0: 0, j1: 10 }, { i0: 0, i1: 10, j0: 6, j1: 6 }, { i0: 10, i1: 10, j0: 10, j1: 10 }]) {
+      kernel.tile(req, D, Dstar);
+      expect([...D], JSON.stringify(req)).toEqual(new Array(8).fill(-7));
+      expect([...Dstar], JSON.stringify(req)).toEqual(new Array(8).fill(-9));
+    }
+    expectMatchesReference(kernel, st, { i0: 0, i1: 10, j0: 0, j1: 10 });
   });
 
   it('weights the mirror term by the row joint, also for unequal twin weights', () => {

@@ -8,7 +8,7 @@ import { clipFromAmc } from '../../src/mocap/clip';
 import { parseBvh } from '../../src/mocap/bvh';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../../src/mocap/state';
 import { distanceTileReference } from '../../src/similarity/reference';
-import { medianUpper } from '../../src/similarity/sensitivity';
+import { angleOfDistance, AUTO_THETA_PAIRS, autoSensitivity, medianUpper } from '../../src/similarity/sensitivity';
 import { dataPath, describeData, listData, readData } from '../dataDir';
 
 interface Vectors {
@@ -63,5 +63,15 @@ describeData('reference vectors', () => {
     const D = new Float64Array(s.nFrames * s.nFrames);
     distanceTileReference(s.psi, null, s.weights, { i0: 0, i1: s.nFrames, j0: 0, j1: s.nFrames }, D, null);
     expect(Math.abs(medianUpper(D, s.nFrames) - v.medianD_upper)).toBeLessThan(1e-9);
+    // Beyond AUTO_THETA_PAIRS pairs the median is read from a sample of them (the branch long
+    // clips take): it stays within a fraction of a percent of the exact median.
+    const pairs = (s.nFrames * (s.nFrames - 1)) / 2;
+    expect(pairs).toBeGreaterThan(AUTO_THETA_PAIRS);
+    const sampled = medianUpper(D, s.nFrames, AUTO_THETA_PAIRS);
+    expect(Math.abs(sampled / v.medianD_upper - 1)).toBeLessThan(0.005);
+    // and the automatic θ½ it gives is the exact median's angle to a twentieth of a degree.
+    const auto = autoSensitivity(D, s.nFrames);
+    expect(auto.medianD).toBe(sampled);
+    expect(Math.abs(auto.thetaHalf - angleOfDistance(v.medianD_upper))).toBeLessThan(0.05);
   });
 });
