@@ -8,6 +8,8 @@ export default defineConfig({
           name: 'unit',
           include: ['tests/unit/**/*.test.ts'],
           environment: 'node',
+          // Builds the WebAssembly kernels when they are missing or stale (one clear message if it cannot).
+          globalSetup: ['tests/unit/setup.ts'],
           testTimeout: 60_000,
         },
       },
