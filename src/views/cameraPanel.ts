@@ -20,6 +20,8 @@ import { bodyImageGraph } from '../camera/graph';
 import { displayLut, pixelToPair, rasterWindow } from '../camera/raster';
 import { toDot } from '../graph';
 import { MaskSession } from '../camera/session';
+import { openVideoFrames, type VideoFrames } from '../camera/videoFile';
+import { spreadIndices } from '../camera/videoTrack';
 import { encodeNpy } from '../similarity/npy';
 import { downloadBlob } from './download';
 import { mountTriangle as defaultMountTriangle, type TriangleView } from './triangle';
@@ -131,6 +133,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     <div class="cam-views">
       <div class="cam-stage">
         <video muted playsinline data-testid="camera-video"></video>
+        <canvas class="cam-picture" data-testid="camera-picture" hidden></canvas>
         <canvas class="cam-overlay" data-testid="camera-overlay"></canvas>
         <div class="cam-countdown" data-testid="camera-countdown"></div>
       </div>
@@ -183,6 +186,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
   const growOut = $<HTMLOutputElement>('grow-value');
   const keepLargest = $<HTMLInputElement>('keep-largest');
   const video = $<HTMLVideoElement>('camera-video');
+  const picture = $<HTMLCanvasElement>('camera-picture');
   const overlay = $<HTMLCanvasElement>('camera-overlay');
   const countdownEl = $<HTMLDivElement>('camera-countdown');
   const windowInput = $<HTMLInputElement>('window');
@@ -210,7 +214,6 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
   // ---- state
   let state: State = 'idle';
   let stream: MediaStream | null = null;
-  let fileUrl: string | null = null;
   let fileName = '';
   let worker: Worker | null = null;
   let workerReady: Promise<VisionEngine> | null = null;
@@ -235,8 +238,13 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
   let lastZsII = NaN;
   /** Capture time of the session's first frame: frame times count from it. */
   let t0Session = 0;
-  /** A video is paused while the worker catches up, so no frame of a file is skipped. */
-  let resumeOnReply = false;
+  /** The video file being analysed, frame by frame; each new file or Stop bumps the run. */
+  let videoSource: VideoFrames | null = null;
+  let videoRun = 0;
+  /** Waiting for the worker to answer (a file's frames wait, none is dropped). */
+  let answered: Array<() => void> = [];
+  /** The camera's presentedFrames at the last frame callback, to count frames never seen. */
+  let lastPresented = -1;
   const grabCanvas = document.createElement('canvas');
   const grabCtx = grabCanvas.getContext('2d', { willReadFrequently: true })!;
   const overlayCtx = overlay.getContext('2d')!;
@@ -268,7 +276,8 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     const running = s === 'live' || s === 'video';
     startBtn.hidden = s === 'live';
     stopBtn.hidden = !running;
-    bgBtn.disabled = !running;
+    // A file's background is the median of frames spread over it; only the camera captures one.
+    bgBtn.disabled = s !== 'live';
     pauseBtn.disabled = !running && !(session && session.length);
   }
   setState('idle');
@@ -323,10 +332,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     if (m.type === 'mask') {
       inFlight = Math.max(0, inFlight - 1);
       onMask(m);
-      if (resumeOnReply && inFlight < MAX_IN_FLIGHT && state === 'video') {
-        resumeOnReply = false;
-        void video.play().catch(() => undefined);
-      }
+      wakeWaiting();
     } else if (m.type === 'background') {
       hasBackground = true;
       floor = m.floor;
@@ -340,12 +346,23 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     } else if (m.type === 'error') {
       if (m.seq !== undefined) inFlight = Math.max(0, inFlight - 1);
       say(m.message, true);
+      wakeWaiting();
     }
   }
 
+  function wakeWaiting(): void {
+    const w = answered;
+    answered = [];
+    for (const f of w) f();
+  }
+
+  /** Resolves once fewer than `limit` frames are with the worker (or the run was stopped). */
+  async function workerBelow(limit: number, run: number): Promise<void> {
+    while (inFlight >= limit && run === videoRun) await new Promise<void>((r) => answered.push(r));
+  }
+
   // ---- frames
-  function processSize(): { w: number; h: number } {
-    const vw = video.videoWidth, vh = video.videoHeight;
+  function processSize(vw = video.videoWidth, vh = video.videoHeight): { w: number; h: number } {
     const s = Math.min(1, MAX_PROCESS_WIDTH / Math.max(vw, 1));
     // Even sizes keep 4:2:0 sources and the grid arithmetic simple.
     return { w: Math.max(2, Math.round((vw * s) / 2) * 2), h: Math.max(2, Math.round((vh * s) / 2) * 2) };
@@ -371,12 +388,21 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     }
   }
 
+  /**
+   * One camera frame (live only: a file's frames come from analyseFile). The camera does not
+   * wait: when the worker is behind, the frame is dropped and counted, as are frames the
+   * browser presented between two callbacks.
+   */
   function onFrame(now: number, meta?: VideoFrameCallbackMetadata): void {
     frameCallback = 0;
-    if (destroyed || !(state === 'live' || state === 'video')) return;
+    if (destroyed || state !== 'live') return;
     scheduleFrame();
-    if (capturing || !hasBackground || !worker || !session) return;
-    if (session.full) { if (state === 'live') stopAll('The recording is full; export it, then start again.'); return; }
+    if (capturing || !hasBackground || !worker || !session) { lastPresented = -1; return; }
+    if (session.full) { stopAll('The recording is full; export it, then start again.'); return; }
+    if (meta) {
+      if (lastPresented >= 0 && meta.presentedFrames > lastPresented + 1) dropped += meta.presentedFrames - lastPresented - 1;
+      lastPresented = meta.presentedFrames;
+    }
     if (inFlight >= MAX_IN_FLIGHT) { dropped++; return; }
     if (!video.videoWidth) return;
     const tg = performance.now();
@@ -398,10 +424,6 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     msGrab = ema(msGrab, performance.now() - tg);
     inFlight++;
     worker.postMessage(req, transfer);
-    if (state === 'video' && inFlight >= MAX_IN_FLIGHT && !video.paused) {
-      resumeOnReply = true;
-      video.pause();
-    }
   }
 
   function scheduleFrame(): void {
@@ -451,10 +473,18 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
       dropped: String(dropped),
       source: `${m.width}x${m.height}`,
     });
-    if (session.length % 10 === 1) {
-      stats.textContent = `${session.length} frames · ${fps.toFixed(1)} fps · worker ${msWorker.toFixed(1)} ms (${engine}) · page ${(msMain + msGrab).toFixed(1)} ms · ${m.width}×${m.height}`;
-    }
+    if (session.length % 10 === 1) showStats(fps);
     if (session.length === 1) enableRecordingControls();
+  }
+
+  function showStats(fps: number): void {
+    if (!session || !lastReply) return;
+    const r = lastReply;
+    // The camera runs in real time and drops what the pipeline cannot take; a file never does.
+    const kept = state === 'live' || (state === 'idle' && !fileName)
+      ? `${dropped} dropped while the pipeline was behind`
+      : 'every frame analysed';
+    stats.textContent = `${session.length} frames · ${kept} · ${fps.toFixed(1)} fps · worker ${msWorker.toFixed(1)} ms (${engine}) · page ${(msMain + msGrab).toFixed(1)} ms · ${r.width}×${r.height}`;
   }
 
   function ema(prev: number, v: number): number {
@@ -733,6 +763,9 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
       return;
     }
     if (destroyed) { stream.getTracks().forEach((t) => t.stop()); return; }
+    fileName = '';
+    dropped = 0;
+    picture.hidden = true;
     video.srcObject = stream;
     try { await video.play(); } catch { /* autoplay of a muted stream is allowed; metadata follows */ }
     t0 = performance.now();
@@ -764,81 +797,100 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
       say(`${file.name}: not a video file (${file.type}). Open an mp4 or webm.`, true);
       return;
     }
+    const run = videoRun;
     setState('starting');
     hasBackground = false;
+    dropped = 0;
     root.dataset.background = 'none';
     root.dataset.videoDone = 'false';
     fileName = file.name;
     say(`Opening ${file.name}…`);
     const ready = Promise.all([ensureWorker(), ensureSession()]);
-    fileUrl = URL.createObjectURL(file);
-    video.srcObject = null;
-    video.src = fileUrl;
-    video.loop = false;
+    let source: VideoFrames;
     try {
-      await new Promise<void>((resolve, reject) => {
-        video.addEventListener('loadeddata', () => resolve(), { once: true });
-        video.addEventListener('error', () => reject(new Error(video.error?.message || 'decode error')), { once: true });
-      });
+      source = await openVideoFrames(file, video);
     } catch (e) {
+      if (run !== videoRun) return;
       setState('error');
-      say(`${file.name}: this browser cannot decode the video (${(e as Error).message}). Try a webm (VP8/VP9) file.`, true);
+      say(`${file.name}: this browser cannot decode the video (${(e as Error).message}). Try a webm (VP8/VP9) or an H.264 mp4.`, true);
       return;
     }
-    if (!(await pipelineReady(ready))) return;
-    session!.reset();
-    // The background: per-pixel median of frames spread over the clip (a moving person is an
-    // outlier at every pixel); recapture from a paused empty frame with the button if needed.
-    say(`${file.name}: computing the background from ${BACKGROUND_FRAMES} frames…`);
+    if (run !== videoRun) { source.close(); return; }
+    videoSource = source;
+    root.dataset.videoMethod = source.method;
+    root.dataset.videoFrames = String(source.frameCount);
+    if (!(await pipelineReady(ready)) || run !== videoRun) return;
     setState('video');
-    const duration = await knownDuration();
-    const gotBackground = new Promise<void>((resolve) => {
-      const onBg = (ev: MessageEvent<VisionReply>) => { if (ev.data.type === 'background') { worker!.removeEventListener('message', onBg); resolve(); } };
-      worker!.addEventListener('message', onBg);
-    });
-    for (let k = 0; k < BACKGROUND_FRAMES; k++) {
-      await seek(duration > 0 ? (duration * (k + 0.5)) / BACKGROUND_FRAMES : k / 30);
-      await sendBackgroundFrame(k === 0, k === BACKGROUND_FRAMES - 1);
+    try {
+      await analyseFile(source, file.name, run);
+    } catch (e) {
+      if (run !== videoRun) return;
+      setState('error');
+      say(`${file.name}: ${(e as Error).message}`, true);
     }
-    await gotBackground;
-    await seek(0);
-    session!.reset();
-    say(`${file.name}: analysing every frame as it plays…`);
-    video.onended = () => onVideoEnded();
-    scheduleFrame();
-    try { await video.play(); } catch (e) { say(`${file.name}: playback failed (${String(e)}).`, true); }
   }
 
-  async function knownDuration(): Promise<number> {
-    if (Number.isFinite(video.duration) && video.duration > 0) return video.duration;
-    // Recorded webm files often carry no duration: seeking far forces the browser to find it.
-    await seek(1e7);
-    const d = Number.isFinite(video.duration) ? video.duration : video.currentTime;
-    return d > 0 ? d : 0;
-  }
-
-  function seek(t: number): Promise<void> {
-    return new Promise((resolve) => {
-      const done = () => { video.removeEventListener('seeked', done); resolve(); };
-      video.addEventListener('seeked', done);
-      video.currentTime = t;
-      setTimeout(done, 2000);
+  /**
+   * The background (per-pixel median of frames spread over the clip: a moving person is an
+   * outlier at every pixel), then every frame in order, each sent once the worker has room.
+   */
+  async function analyseFile(source: VideoFrames, name: string, run: number): Promise<void> {
+    const w0 = worker!;
+    const s = session!;
+    s.reset();
+    const how = source.method === 'decoder' ? '' : ` (seeking: ${source.fallbackReason})`;
+    say(`${name}: computing the background from ${BACKGROUND_FRAMES} frames…${how}`);
+    const gotBackground = new Promise<void>((resolve) => {
+      const onBg = (ev: MessageEvent<VisionReply>) => { if (ev.data.type === 'background') { w0.removeEventListener('message', onBg); resolve(); } };
+      w0.addEventListener('message', onBg);
     });
-  }
-
-  function onVideoEnded(): void {
-    const finish = () => {
-      if (inFlight > 0) { setTimeout(finish, 20); return; }
-      if (!session) return;
-      say(`${fileName}: ${session.length} frames analysed. Hover the plot to compare body images; scrub to review masks.`);
-      root.dataset.videoDone = 'true';
-      showFullPlot();
-    };
-    finish();
+    let size: { w: number; h: number } | null = null;
+    let taken = 0;
+    for await (const { frame } of source.frames(new Set(spreadIndices(source.frameCount, BACKGROUND_FRAMES)))) {
+      if (run !== videoRun) { frame.close(); return; }
+      size ??= processSize(frame.displayWidth, frame.displayHeight);
+      const req: VisionRequest = { type: 'background', width: size.w, height: size.h, frames: [frame], first: taken === 0, last: false };
+      w0.postMessage(req, [frame]);
+      taken++;
+    }
+    if (!size || taken === 0) throw new Error('no frame could be decoded');
+    w0.postMessage({ type: 'background', width: size.w, height: size.h, frames: [], first: false, last: true } satisfies VisionRequest);
+    await gotBackground;
+    if (run !== videoRun) return;
+    s.reset();
+    scrubbed = null;
+    const total = source.frameCount;
+    say(`${name}: analysing every frame (${total})…`);
+    picture.hidden = false;
+    const pictureCtx = picture.getContext('2d')!;
+    for await (const { frame, index, time } of source.frames()) {
+      await workerBelow(MAX_IN_FLIGHT, run);
+      if (run !== videoRun) { frame.close(); return; }
+      if (s.full) { frame.close(); stopAll(`${name}: the recording is full after ${s.length} frames; export it, then open the rest.`); return; }
+      if (picture.width !== size.w || picture.height !== size.h) { picture.width = size.w; picture.height = size.h; }
+      pictureCtx.drawImage(frame, 0, 0, size.w, size.h);
+      const req: VisionRequest = { type: 'frame', seq: ++seq, time, width: size.w, height: size.h, frame };
+      inFlight++;
+      w0.postMessage(req, [frame]);
+      if (index % 15 === 14) say(`${name}: analysing every frame… ${index + 1} of ${total}`);
+    }
+    await workerBelow(1, run);
+    if (run !== videoRun) return;
+    say(`${name}: all ${s.length} frames analysed. Hover the plot to compare body images; scrub to review masks.`);
+    setState('idle');
+    root.dataset.videoDone = 'true';
+    showStats(0);
+    showFullPlot();
   }
 
   startBtn.addEventListener('click', () => { void startWebcam(); });
-  stopBtn.addEventListener('click', () => stopAll('Stopped. The recording stays: scrub, export, or start again.'));
+  stopBtn.addEventListener('click', () => {
+    const live = state === 'live';
+    const n = session?.length ?? 0;
+    stopAll(live
+      ? `Stopped after ${n} frames (${dropped} dropped while the pipeline was behind). The recording stays: scrub, export, or start again.`
+      : 'Stopped. The frames analysed so far stay: scrub, export, or open the file again.');
+  });
   fileInput.addEventListener('change', () => {
     const f = fileInput.files?.[0];
     if (f) void openVideo(f);
@@ -859,6 +911,9 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
   });
 
   function stopAll(text?: string): void {
+    videoRun++;
+    videoSource?.close();
+    videoSource = null;
     if (countdownTimer) { clearTimeout(countdownTimer); countdownTimer = 0; }
     countdownEl.textContent = '';
     capturing = false;
@@ -866,11 +921,10 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     if (frameCallback && 'cancelVideoFrameCallback' in video) video.cancelVideoFrameCallback(frameCallback);
     frameCallback = 0;
     inFlight = 0;
-    resumeOnReply = false;
-    video.onended = null;
+    wakeWaiting();
+    lastPresented = -1;
     video.pause();
     video.srcObject = null;
-    if (fileUrl) { video.removeAttribute('src'); video.load(); URL.revokeObjectURL(fileUrl); fileUrl = null; }
     if (state === 'live' || state === 'video' || state === 'starting') setState('idle');
     if (text) say(text);
     if (session && session.length) showFullPlot();

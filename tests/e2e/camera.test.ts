@@ -1,10 +1,12 @@
 /**
- * The camera panel end to end in headless Chromium (issue 5): Chromium's fake webcam plays a
- * .y4m this test writes — a figure on a static background, first empty, then moving both arms
- * together, then one arm — and the test checks that the mask follows the drawn figure, that
- * the live plot's identity axis is white for the symmetric part and red for the one-arm part,
- * that the pipeline keeps up at 640×480, that exports work, that a denied permission shows the
- * message, and that video files (a recorded webm, and a real clip when present) give a plot.
+ * The camera panel end to end in headless Chromium: Chromium's fake webcam plays a .y4m this
+ * test writes — a figure on a static background, first empty, then moving both arms together,
+ * then one arm — and the test checks that the mask follows the drawn figure, that the live
+ * plot's identity axis is white for the symmetric part and red for the one-arm part, that the
+ * panel says how many frames it dropped, that exports work, that a denied permission shows the
+ * message, and that video files are analysed frame by frame: every frame of a webm whose
+ * frames the test drew, the same result twice (once on a busy page), and every frame of a real
+ * mp4 when present. How fast the pipeline runs is printed, not asserted.
  *
  * It uses the shared build (tests/e2e/setup.ts) when the page mounts the camera panel; until
  * then it builds a one-panel page of its own from the same sources. PP_CAMERA_SITE=<url> tests
@@ -21,6 +23,7 @@ import { growShrink } from '../../src/camera/image';
 import { decodeNpy } from '../../src/similarity/npy';
 import { y4mFrame, y4mHeader } from '../../src/camera/y4m';
 import { DATA_DIR, PROJECT_ROOT } from '../dataDir';
+import { writeWebm } from '../webm';
 import { ARTIFACTS } from './browser';
 import { serveStatic, type StaticServer } from './server';
 
@@ -30,6 +33,8 @@ const FPS = 30;
 const PERF: Performance = { width: W, height: H, fps: FPS, emptyFrames: 60, symmetricFrames: 75, oneArmFrames: 75 };
 const TOTAL = PERF.emptyFrames + PERF.symmetricFrames + PERF.oneArmFrames;
 const GROW = 2;
+/** Frames the live test records: more than one loop of the clip. */
+const RECORDED = 250;
 const BASE_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
@@ -177,7 +182,7 @@ afterAll(async () => {
 });
 
 describe('camera panel with the fake webcam', () => {
-  it('masks follow the figure, the identity axis is white then red, and it keeps up at 640×480', async () => {
+  it('masks follow the figure, the identity axis is white then red, and the panel counts what it dropped', async () => {
     const s = await launch(['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${y4m}`]);
     const { page } = s;
     try {
@@ -200,13 +205,14 @@ describe('camera panel with the fake webcam', () => {
       expect(noise).toBeLessThan(10);
       await waitData(page, 'frames', (v) => Number(v) >= 1, 30_000);
       const tStart = Date.now();
-      // More than one loop of the clip (6.5 s).
-      await page.waitForTimeout(8_000);
+      // More than one loop of the clip (210 frames, 7 s) recorded, however long that takes: a
+      // busy machine drops more frames, and then it takes longer.
+      await page.waitForFunction((n) => Number(document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.frames) >= n, RECORDED, { timeout: 240_000, polling: 100 });
       const live = await panelData(page);
       const seconds = (Date.now() - tStart) / 1000;
       await page.screenshot({ path: join(ARTIFACTS, 'camera-live.png'), fullPage: true });
 
-      // ---- throughput (reported; asserted loosely, the machine is shared)
+      // ---- throughput: printed for the record, not asserted (it is the machine's, not the code's)
       const perf = {
         source: live.source, engine: live.engine,
         fps: Number(live.fps), framesPerSecondOverall: Number(live.frames) / seconds,
@@ -215,16 +221,21 @@ describe('camera panel with the fake webcam', () => {
       };
       mkdirSync(ARTIFACTS, { recursive: true });
       writeFileSync(join(ARTIFACTS, 'camera-perf.json'), JSON.stringify(perf, null, 2));
-      console.log(`[camera e2e] ${perf.source} ${perf.engine}: ${perf.fps.toFixed(1)} fps (last 2 s), worker ${perf.msWorker.toFixed(1)} ms/frame ` +
+      console.log(`[measure] camera pipeline ${perf.source} ${perf.engine}: ${perf.fps.toFixed(1)} fps (last 2 s), worker ${perf.msWorker.toFixed(1)} ms/frame ` +
         `(convert ${perf.msConvert}, mask ${perf.msMask}, grid ${perf.msGrid}), page ${perf.msPage.toFixed(1)} ms, dropped ${perf.dropped}`);
       expect(live.source).toBe('640x480');
       expect(live.engine).toBe('opencv');
-      // Loose on purpose: the machine is shared. A broken pipeline (a few fps) still fails.
-      expect(perf.fps).toBeGreaterThan(10);
 
       // ---- the recording, frame by frame, read back by scrubbing (after Stop it stays)
       await page.click('[data-testid="camera-stop"]');
       await waitData(page, 'state', (v) => v === 'idle', 10_000);
+      // The camera is real time: what the pipeline could not take was dropped, and it says how many.
+      const stopped = await panelData(page);
+      const said = /Stopped after (\d+) frames \((\d+) dropped while the pipeline was behind\)/.exec((await page.textContent('[data-testid="camera-message"]')) ?? '');
+      expect(said, 'the stop message counts frames and drops').not.toBeNull();
+      expect(Number(said![1])).toBe(Number(stopped.frames));
+      expect(Number(said![2])).toBe(Number(stopped.dropped));
+      expect(await page.textContent('[data-testid="camera-stats"]')).toMatch(/\d+ dropped while the pipeline was behind/);
       const rec = await page.evaluate(() => {
         const panel = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!;
         const scrub = panel.querySelector<HTMLInputElement>('[data-testid="camera-scrub"]')!;
@@ -238,7 +249,7 @@ describe('camera panel with the fake webcam', () => {
         }
         return out;
       });
-      expect(rec.length).toBeGreaterThan(150);
+      expect(rec.length).toBeGreaterThanOrEqual(RECORDED);
 
       // Align the recording with the clip. The fake camera's clock drifts from the clip's frame
       // count when the machine is busy (late frames are delivered late, not skipped), so the
@@ -308,8 +319,9 @@ describe('camera panel with the fake webcam', () => {
       }
       console.log(`[camera e2e] clip frame of the first recorded frame ${start}, clock drift ${drift} frames over ${rec.length} (${resyncs} re-syncs); ${good}/${checked} figure frames within 2.5 px and 5 % area; ${emptyOk}/${emptyChecked} empty frames empty`);
       expect(checked).toBeGreaterThan(100);
-      // At most one re-sync per pass through the empty stretch (the clip loops every 6.5 s).
-      expect(resyncs).toBeLessThanOrEqual(2);
+      // At most one re-sync per pass through the empty stretch (the clip loops every 7 s).
+      const passes = Math.ceil(((rec[rec.length - 1]!.t - rec[0]!.t) * FPS) / TOTAL) + 1;
+      expect(resyncs).toBeLessThanOrEqual(passes);
       expect(good / checked, worst.join('\n')).toBeGreaterThan(0.9);
       expect(emptyOk, worst.join('\n')).toBe(emptyChecked);
 
@@ -451,97 +463,208 @@ describe('camera panel with the fake webcam', () => {
   });
 });
 
+/** Frames of the test clip, 30 fps: empty for a second, then a figure sliding right. */
+const CLIP_FRAMES = 90;
+const CLIP_EMPTY = 30;
+/** Centre of the figure drawn in frame k (pixels of the 320 × 240 picture). */
+const figureX = (k: number) => 80 + 2.5 * (k - CLIP_EMPTY);
+
+/**
+ * A webm whose every frame the test knows: drawn and encoded in the page with VideoEncoder
+ * (VP8, one key frame a second, timestamps k/30 s), wrapped in WebM by tests/webm.ts.
+ */
+async function encodedClip(page: Page): Promise<Uint8Array> {
+  const chunks = await page.evaluate(async ({ n, empty }) => {
+    const c = new OffscreenCanvas(320, 240);
+    const g = c.getContext('2d')!;
+    const out: { data: string; timestamp: number; key: boolean }[] = [];
+    let failure: unknown = null;
+    const enc = new VideoEncoder({
+      output: (chunk) => {
+        const b = new Uint8Array(chunk.byteLength);
+        chunk.copyTo(b);
+        let bin = '';
+        for (let k = 0; k < b.length; k += 0x8000) bin += String.fromCharCode(...b.subarray(k, k + 0x8000));
+        out.push({ data: btoa(bin), timestamp: chunk.timestamp, key: chunk.type === 'key' });
+      },
+      error: (e) => { failure = e; },
+    });
+    enc.configure({ codec: 'vp8', width: 320, height: 240, bitrate: 2_000_000, framerate: 30 });
+    for (let k = 0; k < n; k++) {
+      g.fillStyle = '#d8d4cc'; g.fillRect(0, 0, 320, 240);
+      g.fillStyle = '#b0a890'; g.fillRect(0, 200, 320, 40);
+      if (k >= empty) {
+        const x = 80 + 2.5 * (k - empty);
+        g.fillStyle = '#203070';
+        g.beginPath(); g.arc(x, 60, 14, 0, 2 * Math.PI); g.fill();
+        g.fillRect(x - 18, 78, 36, 80); g.fillRect(x - 16, 158, 12, 60); g.fillRect(x + 4, 158, 12, 60);
+      }
+      const f = new VideoFrame(c, { timestamp: Math.round((k * 1e6) / 30), duration: Math.round(1e6 / 30) });
+      enc.encode(f, { keyFrame: k % 30 === 0 });
+      f.close();
+    }
+    await enc.flush();
+    enc.close();
+    if (failure) throw new Error(String(failure));
+    return out;
+  }, { n: CLIP_FRAMES, empty: CLIP_EMPTY });
+  expect(chunks).toHaveLength(CLIP_FRAMES);
+  return writeWebm(chunks.map((c) => ({ data: new Uint8Array(Buffer.from(c.data, 'base64')), timestamp: c.timestamp, key: c.key })), { width: 320, height: 240 });
+}
+
+/** A few seconds recorded by MediaRecorder (a live WebM: Segment and Clusters of unknown size). */
+async function recordedClip(page: Page): Promise<Uint8Array> {
+  const b64 = await page.evaluate(async () => {
+    const c = document.createElement('canvas');
+    c.width = 320; c.height = 240;
+    const g = c.getContext('2d')!;
+    const stream = c.captureStream(30);
+    const rec = new MediaRecorder(stream, { mimeType: 'video/webm;codecs=vp8', videoBitsPerSecond: 2_000_000 });
+    const chunks: Blob[] = [];
+    rec.ondataavailable = (e) => chunks.push(e.data);
+    const t0 = performance.now();
+    rec.start(100);
+    await new Promise<void>((done) => {
+      const tick = () => {
+        const t = (performance.now() - t0) / 1000;
+        g.fillStyle = '#d8d4cc'; g.fillRect(0, 0, 320, 240);
+        if (t > 0.8) { g.fillStyle = '#203070'; g.fillRect(100 + 60 * t, 60, 40, 140); }
+        if (t < 2) requestAnimationFrame(tick); else done();
+      };
+      tick();
+    });
+    await new Promise<void>((done) => { rec.onstop = () => done(); rec.stop(); });
+    const buf = new Uint8Array(await new Blob(chunks, { type: 'video/webm' }).arrayBuffer());
+    let bin = '';
+    for (let k = 0; k < buf.length; k += 0x8000) bin += String.fromCharCode(...buf.subarray(k, k + 0x8000));
+    return btoa(bin);
+  });
+  return new Uint8Array(Buffer.from(b64, 'base64'));
+}
+
+interface FileAnalysis {
+  frames: { t: number; area: number; cx: number }[];
+  dataset: Record<string, string | undefined>;
+  Z: Float32Array;
+  Zstar: Float32Array;
+  n: number;
+}
+
+/** Opens a video file in the panel, waits for every frame, reads the recording back and exports Z, Z*. */
+async function analyseFile(page: Page, file: { name: string; mimeType: string; buffer: Buffer }, timeout = 120_000): Promise<FileAnalysis> {
+  await page.evaluate(() => { delete document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset.videoDone; });
+  await page.setInputFiles('[data-testid="video-file"]', file);
+  await waitData(page, 'videoDone', (v) => v === 'true', timeout);
+  const frames = await page.evaluate(() => {
+    const panel = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!;
+    const scrub = panel.querySelector<HTMLInputElement>('[data-testid="camera-scrub"]')!;
+    const out: { t: number; area: number; cx: number }[] = [];
+    for (let k = 0; k <= Number(scrub.max); k++) {
+      scrub.value = String(k);
+      scrub.dispatchEvent(new Event('input'));
+      out.push({ t: Number(panel.dataset.scrubTime), area: Number(panel.dataset.scrubArea), cx: Number(panel.dataset.scrubCx) });
+    }
+    return out;
+  });
+  const dataset = await panelData(page);
+  const files: Promise<import('playwright-core').Download>[] = [];
+  const two = new Promise<void>((ok) => {
+    const on = (d: import('playwright-core').Download) => { files.push(Promise.resolve(d)); if (files.length === 2) { page.off('download', on); ok(); } };
+    page.on('download', on);
+  });
+  await page.click('[data-testid="camera-export-npy"]');
+  await two;
+  const got = await Promise.all(files);
+  const { readFileSync } = await import('node:fs');
+  const npy = async (re: RegExp) => decodeNpy(readFileSync((await got.find((d) => re.test(d.suggestedFilename()))!.path())!));
+  const Z = await npy(/_Z\.npy$/);
+  const Zs = await npy(/_Zstar\.npy$/);
+  return { frames, dataset, Z: Z.data as Float32Array, Zstar: Zs.data as Float32Array, n: Z.shape[0]! };
+}
+
+function expectSameAnalysis(a: FileAnalysis, b: FileAnalysis): void {
+  expect(b.frames.length).toBe(a.frames.length);
+  expect(b.frames).toEqual(a.frames);
+  expect(b.n).toBe(a.n);
+  expect(Buffer.from(b.Z.buffer, b.Z.byteOffset, b.Z.byteLength).equals(Buffer.from(a.Z.buffer, a.Z.byteOffset, a.Z.byteLength))).toBe(true);
+  expect(Buffer.from(b.Zstar.buffer, b.Zstar.byteOffset, b.Zstar.byteLength).equals(Buffer.from(a.Zstar.buffer, a.Zstar.byteOffset, a.Zstar.byteLength))).toBe(true);
+}
+
 describe('camera panel with video files', () => {
-  it('a recorded webm gives masks that follow the figure and the whole plot', async () => {
+  it('a webm is analysed frame by frame: every frame once, masks on the figure, the same again on a busy page', async () => {
     const s = await launch([]);
     const { page } = s;
     try {
       await page.goto(siteUrl);
-      // Record a 3 s clip in the page: a dark figure sliding right over a light wall (VP8).
-      const b64 = await page.evaluate(async () => {
-        const c = document.createElement('canvas');
-        c.width = 320; c.height = 240;
-        const g = c.getContext('2d')!;
-        const stream = c.captureStream(30);
-        const rec = new MediaRecorder(stream, { mimeType: 'video/webm;codecs=vp8', videoBitsPerSecond: 2_000_000 });
-        const chunks: Blob[] = [];
-        rec.ondataavailable = (e) => chunks.push(e.data);
-        const t0 = performance.now();
-        const draw = (x: number) => {
-          g.fillStyle = '#d8d4cc'; g.fillRect(0, 0, 320, 240);
-          g.fillStyle = '#b0a890'; g.fillRect(0, 200, 320, 40);
-          if (x >= 0) {
-            g.fillStyle = '#203070';
-            g.beginPath(); g.arc(x, 60, 14, 0, 2 * Math.PI); g.fill();
-            g.fillRect(x - 18, 78, 36, 80); g.fillRect(x - 16, 158, 12, 60); g.fillRect(x + 4, 158, 12, 60);
-          }
-        };
-        draw(-1);
-        rec.start(100);
-        await new Promise<void>((done) => {
-          const tick = () => {
-            const t = (performance.now() - t0) / 1000;
-            // Empty for the first second, then the figure slides from x = 80 to 240.
-            draw(t < 1 ? -1 : 80 + 80 * (t - 1));
-            if (t < 3) requestAnimationFrame(tick); else done();
-          };
-          tick();
-        });
-        await new Promise<void>((done) => { rec.onstop = () => done(); rec.stop(); });
-        const buf = new Uint8Array(await new Blob(chunks, { type: 'video/webm' }).arrayBuffer());
-        let bin = '';
-        for (let k = 0; k < buf.length; k += 0x8000) bin += String.fromCharCode(...buf.subarray(k, k + 0x8000));
-        return btoa(bin);
-      });
-      await page.setInputFiles('[data-testid="video-file"]', { name: 'figure.webm', mimeType: 'video/webm', buffer: Buffer.from(b64, 'base64') });
-      await waitData(page, 'videoDone', (v) => v === 'true', 60_000);
-      const rec = await page.evaluate(() => {
-        const panel = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!;
-        const scrub = panel.querySelector<HTMLInputElement>('[data-testid="camera-scrub"]')!;
-        const out: { t: number; area: number; cx: number }[] = [];
-        for (let k = 0; k <= Number(scrub.max); k++) {
-          scrub.value = String(k);
-          scrub.dispatchEvent(new Event('input'));
-          out.push({ t: Number(panel.dataset.scrubTime), area: Number(panel.dataset.scrubArea), cx: Number(panel.dataset.scrubCx) });
-        }
-        return { frames: out, full: Number(panel.dataset.fullPlot) };
-      });
-      expect(rec.frames.length).toBeGreaterThan(40);
-      expect(rec.full).toBe(rec.frames.length);
-      // Masks are empty before the figure enters, and then its centroid moves right at 80 px/s.
-      const withFigure = rec.frames.filter((f) => f.t > 1.3 && f.t < 2.8);
-      expect(withFigure.length).toBeGreaterThan(20);
-      for (const f of withFigure) {
-        expect(f.area).toBeGreaterThan(2500);
-        expect(Math.abs(f.cx - (80 + 80 * (f.t - 1)))).toBeLessThan(12);
+      const clip = { name: 'figure.webm', mimeType: 'video/webm', buffer: Buffer.from(await encodedClip(page)) };
+      const first = await analyseFile(page, clip);
+      expect(first.dataset.videoMethod).toBe('decoder');
+      // Every frame of the file, once, in order: frame k at k/30 s.
+      expect(first.frames).toHaveLength(CLIP_FRAMES);
+      expect(first.n).toBe(CLIP_FRAMES);
+      expect(Number(first.dataset.fullPlot)).toBe(CLIP_FRAMES);
+      first.frames.forEach((f, k) => expect(Math.abs(f.t - k / 30), `frame ${k}`).toBeLessThan(0.001));
+      // Empty before the figure enters; then its centroid is where frame k drew it.
+      for (let k = 0; k < CLIP_FRAMES; k++) {
+        const f = first.frames[k]!;
+        if (k < CLIP_EMPTY) { expect(f.area, `frame ${k} is empty`).toBe(0); continue; }
+        expect(f.area, `frame ${k}`).toBeGreaterThan(2500);
+        expect(Math.abs(f.cx - figureX(k)), `frame ${k}: cx ${f.cx} vs ${figureX(k)}`).toBeLessThan(1.5);
       }
+      expect(await page.textContent('[data-testid="camera-stats"]')).toMatch(/every frame analysed/);
       await page.waitForSelector('[data-testid="camera-full"] [data-testid="triangle-canvas"]');
+
+      // Again, with the page's own thread three-quarters busy (long tasks of 30 ms every 40 ms):
+      // a real-time player would skip frames; frame by frame gives the same body images.
+      await page.evaluate(() => {
+        (window as unknown as { ppBusy: number }).ppBusy = window.setInterval(() => { const t = performance.now(); while (performance.now() - t < 30) { /* busy */ } }, 40);
+      });
+      const second = await analyseFile(page, clip);
+      await page.evaluate(() => clearInterval((window as unknown as { ppBusy: number }).ppBusy));
+      expectSameAnalysis(first, second);
+
+      // A MediaRecorder file (unknown sizes): read to its end, and the same twice.
+      const live = { name: 'recorded.webm', mimeType: 'video/webm', buffer: Buffer.from(await recordedClip(page)) };
+      const a = await analyseFile(page, live);
+      const b = await analyseFile(page, live);
+      expect(a.frames.length).toBeGreaterThan(20);
+      for (let k = 1; k < a.frames.length; k++) expect(a.frames[k]!.t).toBeGreaterThan(a.frames[k - 1]!.t);
+      expect(a.frames.some((f) => f.area > 2000)).toBe(true);
+      expectSameAnalysis(a, b);
+      console.log(`[measure] frame-by-frame analysis: ${CLIP_FRAMES} frames of 320×240 VP8, and a ${a.frames.length}-frame MediaRecorder webm`);
       expect(s.problems).toEqual([]);
     } finally {
       await s.close();
     }
   });
 
-  it('a real clip from the data folder plays through the pipeline', async (ctx) => {
+  it('a real clip from the data folder: every frame of the mp4', async (ctx) => {
     const clip = join(DATA_DIR, 'video', 'short_hamilton_clip.mp4');
     if (!existsSync(clip)) { ctx.skip(); return; }
     const s = await launch([]);
     const { page } = s;
     try {
       await page.goto(siteUrl);
-      const h264 = await page.evaluate(() => document.createElement('video').canPlayType('video/mp4; codecs="avc1.42E01E"'));
+      const h264 = await page.evaluate(async () => (await VideoDecoder.isConfigSupported({ codec: 'avc1.42c01e', codedWidth: 640, codedHeight: 360 })).supported);
       if (!h264) {
-        console.warn('[camera e2e] this Chromium has no H.264 decoder: the mp4 smoke test is skipped');
+        console.warn('[camera e2e] this Chromium has no H.264 decoder: the mp4 test is skipped');
         ctx.skip();
         return;
       }
-      await page.setInputFiles('[data-testid="video-file"]', clip);
-      await waitData(page, 'videoDone', (v) => v === 'true', 90_000);
-      const d = await panelData(page);
-      // 10 s at 29.97 fps; a moving camera makes poor masks, but every frame is analysed.
-      expect(Number(d.frames)).toBeGreaterThan(200);
-      expect(d.source).toBe('640x360');
-      expect(Number(d.fullPlot)).toBe(Number(d.frames));
+      const { readFileSync } = await import('node:fs');
+      const bytes = readFileSync(clip);
+      // The frames the file declares: the count in its video track's sample-size table ('stsz'
+      // after the 'vide' handler), found by a plain byte search.
+      const declared = bytes.readUInt32BE(bytes.indexOf('stsz', bytes.indexOf('vide')) + 12);
+      const r = await analyseFile(page, { name: 'short_hamilton_clip.mp4', mimeType: 'video/mp4', buffer: bytes }, 180_000);
+      expect(r.dataset.videoMethod).toBe('decoder');
+      expect(r.frames.length).toBe(declared);
+      // 29.97 fps (the manifest): frame k at k / 29.97 s.
+      r.frames.forEach((f, k) => expect(Math.abs(f.t - (k * 1001) / 30000), `frame ${k}`).toBeLessThan(0.002));
+      expect(Number(r.dataset.frames)).toBe(r.frames.length);
+      expect(r.dataset.source).toBe('640x360');
+      expect(Number(r.dataset.fullPlot)).toBe(r.frames.length);
+      expect(r.n).toBe(r.frames.length);
       expect(s.problems).toEqual([]);
     } finally {
       await s.close();
