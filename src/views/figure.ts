@@ -5,7 +5,8 @@
  * same time, drawn by reflecting the pose in the body's sagittal plane and swapping left and
  * right) and the root's trail on the floor.
  *
- * The container carries `data-frame` (the pose shown) and `data-ghost-frame`, read by tests.
+ * The container carries `data-frame` (the pose shown) and `data-ghost-frame`; the joint
+ * positions as drawn are read back through the `figure` probe (./inspect.ts).
  */
 import {
   AmbientLight, BufferGeometry, Color, CylinderGeometry, DirectionalLight, Float32BufferAttribute, Fog,
@@ -14,6 +15,7 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { LoadedClip } from '../app/clipData';
+import { registerProbe } from './inspect';
 
 export interface FigureOptions {
   mirror: boolean;
@@ -375,6 +377,22 @@ export function mountFigure(container: HTMLElement): StickFigure {
 
   const resize = new ResizeObserver(() => requestRender());
   resize.observe(root);
+
+  /** Joint centres of a drawn skeleton, from its instance matrices (null when hidden). */
+  const probeMatrix = new Matrix4();
+  function drawnJoints(s: Skeleton3D | null): number[][] | null {
+    if (!s || !s.joints.visible) return null;
+    const out: number[][] = [];
+    for (let j = 0; j < s.joints.count; j++) {
+      s.joints.getMatrixAt(j, probeMatrix);
+      const e = probeMatrix.elements;
+      out.push([e[12]!, e[13]!, e[14]!]);
+    }
+    return out;
+  }
+  registerProbe('figure', () => (clip && main && root.dataset.frame !== undefined
+    ? { frame: Number(root.dataset.frame), joints: clip.clip.joints.map((j) => j.name), pose: drawnJoints(main)!, ghost: drawnJoints(ghost), mirror: drawnJoints(mirror) }
+    : null));
 
   return {
     element: root,

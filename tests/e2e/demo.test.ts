@@ -4,9 +4,16 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { readFileSync } from 'node:fs';
+import { parseAmc } from '../../src/mocap/amc';
+import { parseAsf } from '../../src/mocap/asf';
+import { clipFromAmc } from '../../src/mocap/clip';
+import { jointPositions } from '../../src/mocap/kinematics';
+import { bodyState, mirrorState } from '../../src/mocap/state';
 import { synthesize } from '../../src/mocap/synth';
 import { decodeNpy } from '../../src/similarity/npy';
+import { distanceTileReference } from '../../src/similarity/reference';
 import { attr, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
+import { alignment, expectMirrorImage, expectPose, figureProbe, hipAxis } from './figure';
 import { argmaxIn, axisMean, changedShare, lagProfile } from './pixels';
 
 const site = inject('site');
@@ -20,6 +27,58 @@ async function framesShown(): Promise<number> {
 
 async function figureFrame(): Promise<number> {
   return Number(await attr(s.page, 'figure', 'data-frame'));
+}
+
+/** The demo walking as the page builds it: the synthesiser's ASF/AMC text, parsed. */
+function demoWalking() {
+  const w = synthesize('walking');
+  const sk = parseAsf(w.asf, 'walking.asf');
+  return clipFromAmc(sk, parseAmc(w.amc, sk, 'walking.amc'), 'walking', w.fps);
+}
+
+/**
+ * Playback over `frames` animation frames, read in the page: the rAF timestamps and the cursor
+ * (the scrubber) at each. Playback advances the clip by elapsed time × fps × rate, with a
+ * single step clamped at 0.25 s (a stall is not a jump), so from its own clock the test knows
+ * where the cursor must be, however irregular the frames come on a loaded machine.
+ */
+async function playbackTrace(frames: number): Promise<{ now: number; cursor: number }[]> {
+  return s.page.evaluate((count) => new Promise((done) => {
+    const scrub = document.querySelector<HTMLInputElement>('[data-testid="scrubber"]')!;
+    const out: { now: number; cursor: number }[] = [];
+    const tick = (now: number) => {
+      out.push({ now, cursor: Number(scrub.value) });
+      if (out.length < count) requestAnimationFrame(tick); else done(out);
+    };
+    requestAnimationFrame(tick);
+  }), frames);
+}
+
+/** Cursor advance against elapsed clip time: returns [advanced, expected, tolerance] in frames. */
+function advanceOf(trace: { now: number; cursor: number }[], fps: number, rate: number): [number, number, number] {
+  let expected = 0;
+  let worstStep = 0;
+  for (let k = 1; k < trace.length; k++) {
+    const dt = Math.min(0.25, (trace[k]!.now - trace[k - 1]!.now) / 1000);
+    expected += dt * fps * rate;
+    worstStep = Math.max(worstStep, dt * fps * rate);
+  }
+  // The cursor is a whole frame (floor), and the test's callback may run just before or just
+  // after playback's in the same animation frame: one step either way.
+  return [trace[trace.length - 1]!.cursor - trace[0]!.cursor, expected, 1.01 + worstStep];
+}
+
+/** The frame axis over the plot, from its tick labels: x = x0 + pxPerFrame · frame (CSS px). */
+async function frameAxis(): Promise<{ pxPerFrame: number; xOf(f: number): number; frameAt(x: number): number }> {
+  const ticks = await s.page.$$eval('.axis-frames .tick', (ts) => ts.map((t) => {
+    const r = t.querySelector('line')!.getBoundingClientRect();
+    return { f: Number(t.textContent), x: r.left + r.width / 2 };
+  }).filter((t) => Number.isFinite(t.f)));
+  expect(ticks.length).toBeGreaterThanOrEqual(2);
+  const a = ticks[0]!;
+  const z = ticks[ticks.length - 1]!;
+  const k = (z.x - a.x) / (z.f - a.f);
+  return { pxPerFrame: k, xOf: (f) => a.x + (f - a.f) * k, frameAt: (x) => a.f + (x - a.x) / k };
 }
 
 async function canvasBox() {
@@ -109,6 +168,14 @@ describe('the demo (synthetic motions)', () => {
     expect(await figureFrame()).toBe(frames[0]);
     expect(Number(await attr(s.page, 'figure', 'data-ghost-frame'))).toBe(frames[1]);
     expect(readout).toMatch(/Z\s*\d\.\d{3}.*Z\*\s*\d\.\d{3}/);
+    // What is drawn: the figure is frame i's forward kinematics, the ghost frame j's.
+    const drawn = await figureProbe(s.page);
+    const clip = demoWalking();
+    expect(drawn.joints).toEqual(clip.joints.map((j) => j.name));
+    expect(drawn.frame).toBe(frames[0]);
+    expectPose(drawn.pose, jointPositions(clip, frames[0]!), `figure at frame ${frames[0]}`);
+    expect(drawn.ghost).not.toBeNull();
+    expectPose(drawn.ghost!, jointPositions(clip, frames[1]!), `ghost at frame ${frames[1]}`);
     await shot(s.page, '03-hover');
     await s.page.mouse.click(b.x + b.width * 0.62, b.y + b.height * 0.7);
     await s.page.mouse.move(b.x + b.width + 100, b.y - 30);
@@ -128,37 +195,39 @@ describe('the demo (synthetic motions)', () => {
     await s.page.waitForFunction((last) => document.querySelector<HTMLElement>('[data-testid="figure"]')!.dataset.frame === String(last), n - 1);
     await s.page.keyboard.press('Home');
     await s.page.keyboard.press(' ');
-    const t0 = Date.now();
+    // Real time: the clip advances at its 120 fps by the page's own clock.
     const r0 = Number(await attr(s.page, 'figure', 'data-renders'));
-    await s.page.waitForTimeout(2000);
-    const frame = await figureFrame();
+    const normal = await playbackTrace(60);
     const r1 = Number(await attr(s.page, 'figure', 'data-renders'));
-    const seconds = (Date.now() - t0) / 1000;
     await s.page.keyboard.press(' ');
-    expect(frame).toBeGreaterThan(60);
-    console.log(`[measure] playback with the plot on screen: ${((r1 - r0) / seconds).toFixed(1)} figure frames/s; clip advanced ${(frame / seconds).toFixed(0)} frames/s (clip fps 120)`);
-    // A quarter of the speed: the clip advances by elapsed time × fps × rate.
+    const [moved, expected, tol] = advanceOf(normal, 120, 1);
+    const seconds = (normal[normal.length - 1]!.now - normal[0]!.now) / 1000;
+    console.log(`[measure] playback with the plot on screen: ${((r1 - r0) / seconds).toFixed(1)} figure frames/s; clip advanced ${(moved / seconds).toFixed(0)} frames/s (clip fps 120)`);
+    expect(moved).toBeGreaterThan(0);
+    expect(Math.abs(moved - expected), `advanced ${moved} frames, the clock says ${expected.toFixed(1)}`).toBeLessThanOrEqual(tol);
+    // A quarter of the speed: the same clock, a quarter of the frames.
     await s.page.selectOption('[data-testid="speed"]', '0.25');
     await s.page.click('header .brand');
     await s.page.keyboard.press('Home');
     await s.page.keyboard.press(' ');
-    const rate = await s.page.evaluate(async () => {
-      const fig = document.querySelector<HTMLElement>('[data-testid="figure"]')!;
-      const wait = (ms: number) => new Promise((r) => setTimeout(r, ms));
-      await wait(200);
-      const f0 = Number(fig.dataset.frame);
-      const t0 = performance.now();
-      await wait(1500);
-      return (Number(fig.dataset.frame) - f0) / ((performance.now() - t0) / 1000);
-    });
+    const slow = await playbackTrace(90);
     await s.page.keyboard.press(' ');
     await s.page.selectOption('[data-testid="speed"]', '1');
-    expect(rate).toBeGreaterThan(15);
-    expect(rate).toBeLessThan(45);
+    const [movedSlow, expectedSlow, tolSlow] = advanceOf(slow, 120, 0.25);
+    expect(movedSlow).toBeGreaterThan(0);
+    expect(Math.abs(movedSlow - expectedSlow), `at 0.25×: advanced ${movedSlow} frames, the clock says ${expectedSlow.toFixed(1)}`).toBeLessThanOrEqual(tolSlow);
+    // The mirror ghost: the pose reflected in the body's sagittal plane, left and right swapped.
     await s.page.check('[data-testid="mirror-ghost"]');
-    await s.page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const drawn = await figureProbe(s.page);
+    const normalAxis = expectMirrorImage(drawn);
+    // That plane is the body's: its normal is the left-right axis of the heading …
+    const heading = bodyState(demoWalking()).heading[drawn.frame]!;
+    expect(alignment(normalAxis, [Math.cos(heading), -Math.sin(heading)])).toBeGreaterThan(0.999);
+    // … which runs from hip to hip.
+    expect(alignment(normalAxis, hipAxis(drawn))).toBeGreaterThan(0.9);
     await shot(s.page, '04-mirror-ghost');
     await s.page.uncheck('[data-testid="mirror-ghost"]');
+    expect((await figureProbe(s.page)).mirror).toBeNull();
   });
 
   it('zooms in with the wheel and the keyboard, and refines what it draws', async () => {
@@ -176,16 +245,17 @@ describe('the demo (synthetic motions)', () => {
     expect(Math.max(...axisTicks) - Math.min(...axisTicks)).toBeLessThan(300);
     await shot(s.page, '05-zoomed');
     // A drag pans: the time axis moves by the dragged distance.
-    const firstTick = async () => Number(await s.page.$eval('.axis-frames .tick text', (t) => t.textContent));
-    const ticksBefore = await s.page.$$eval('.axis-frames .tick', (ts) => ts.map((t) => t.getAttribute('transform')));
+    const axisBefore = await frameAxis();
     await s.page.mouse.move(b.x + b.width * 0.6, b.y + b.height * 0.5);
     await s.page.mouse.down();
     await s.page.mouse.move(b.x + b.width * 0.45, b.y + b.height * 0.5, { steps: 5 });
     await s.page.mouse.up();
     await s.page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-    const ticksAfter = await s.page.$$eval('.axis-frames .tick', (ts) => ts.map((t) => t.getAttribute('transform')));
-    expect(ticksAfter).not.toEqual(ticksBefore);
-    expect(await firstTick()).toBeGreaterThanOrEqual(0);
+    const axisAfter = await frameAxis();
+    // Same scale; every frame now sits 0.15 of the plot's width further left.
+    expect(Math.abs(axisAfter.pxPerFrame / axisBefore.pxPerFrame - 1)).toBeLessThan(0.01);
+    const f = axisBefore.frameAt(b.x + b.width * 0.5);
+    expect(Math.abs(axisAfter.xOf(f) - (axisBefore.xOf(f) - b.width * 0.15))).toBeLessThan(1.5);
     await s.page.focus('[data-testid="triangle"]');
     await s.page.keyboard.press('+');
     await s.page.keyboard.press('+');
@@ -264,16 +334,26 @@ describe('the demo (synthetic motions)', () => {
     const Ds = decodeNpy(new Uint8Array(readFileSync(await sFile!.path())));
     const [rows, cols] = D.shape as [number, number];
     expect(Ds.shape).toEqual(D.shape);
-    const n = await framesShown();
-    const step = Math.ceil(n / rows);
-    // D vanishes on the diagonal and is symmetric; D* is symmetric too (MATH.md §4).
-    for (let k = 0; k < Math.min(rows, cols); k++) expect(D.data[k * cols + k]).toBeLessThan(1e-6);
-    for (let a = 0; a < Math.min(rows, cols); a += 7) {
-      for (let b = 0; b < Math.min(rows, cols); b += 11) {
-        expect(D.data[a * cols + b]).toBeCloseTo(D.data[b * cols + a]!, 5);
-        expect(Ds.data[a * cols + b]).toBeCloseTo(Ds.data[b * cols + a]!, 5);
+    // The file names say which pairs: frames i0 … i1 by j0 … j1, every step-th.
+    const m = /_i(\d+)-(\d+)_j(\d+)-(\d+)(?:_step(\d+))?\.npy$/.exec(dFile!.suggestedFilename())!;
+    const [i0, i1, j0, j1] = [1, 2, 3, 4].map((k) => Number(m[k]));
+    const step = Number(m[5] ?? 1);
+    // The fitted view shows the whole clip.
+    expect([i0, i1, j0, j1]).toEqual([0, await framesShown(), 0, await framesShown()]);
+    expect([rows, cols]).toEqual([Math.ceil((i1! - i0!) / step), Math.ceil((j1! - j0!) / step)]);
+    // The values are D and D* of those pairs, by the reference computation on the same clip.
+    const st = bodyState(demoWalking());
+    const mirror = mirrorState(st.psi, st.twin);
+    for (let r = 0; r < rows; r += 13) {
+      for (let c = 0; c < cols; c += 17) {
+        const d = new Float64Array(1);
+        const ds = new Float64Array(1);
+        const i = i0! + r * step;
+        const j = j0! + c * step;
+        distanceTileReference(st.psi, mirror, st.weights, { i0: i, i1: i + 1, j0: j, j1: j + 1 }, d, ds);
+        expect(Math.abs(D.data[r * cols + c]! - d[0]!), `D(${i}, ${j})`).toBeLessThan(1e-6);
+        expect(Math.abs(Ds.data[r * cols + c]! - ds[0]!), `D*(${i}, ${j})`).toBeLessThan(1e-6);
       }
     }
-    expect(step).toBeGreaterThanOrEqual(1);
   });
 });
