@@ -1,7 +1,8 @@
 /**
- * The motion graph in the page (issue 4): the graph beside the plot and the motifs along its
- * time axis for the demo clips and a real walking trial, linked both ways with the triangle,
- * the band and the figure; thresholds re-run the analysis only; every export downloads.
+ * The motion graph in the page: the graph beside the plot and the motifs along its time axis
+ * for the demo clips and real trials, linked both ways with the triangle, the band and the
+ * figure; thresholds re-run the analysis only; every export downloads; a long trial's graph is
+ * read while the page keeps answering.
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { readFileSync } from 'node:fs';
@@ -187,17 +188,27 @@ describe('the motion graph of the demo clips', () => {
     // A path's traversals meet along ridges parallel to the identity axis (path repetition).
     await s.page.waitForFunction(() => document.querySelectorAll('[data-testid="triangle-highlights"] .mg-span-ridge').length > 0);
     await shot(s.page, '42-graph-hover-path');
+    // Every frame the figure draws, recorded in the page (however few a loaded machine paints).
+    await s.page.evaluate(() => {
+      const fig = document.querySelector<HTMLElement>('[data-testid="figure"]')!;
+      const w = window as unknown as { ppFrames: number[] };
+      w.ppFrames = [];
+      new MutationObserver(() => w.ppFrames.push(Number(fig.dataset.frame))).observe(fig, { attributes: true, attributeFilter: ['data-frame'] });
+    });
     await s.page.mouse.click(at.x, at.y);
-    const seen: number[] = [];
-    for (let k = 0; k < 60; k++) {
-      seen.push(await figureFrame(s.page));
-      if ((await s.page.getAttribute('[data-testid="play"]', 'aria-pressed')) === 'false' && k > 0) break;
-      await s.page.waitForTimeout(50);
-    }
-    await s.page.waitForFunction(() => document.querySelector('[data-testid="play"]')!.getAttribute('aria-pressed') === 'false');
-    expect(Math.min(...seen)).toBeGreaterThanOrEqual(from - 1);
-    expect(new Set(seen).size).toBeGreaterThan(2);
+    await s.page.waitForFunction(() => document.querySelector('[data-testid="play"]')!.getAttribute('aria-pressed') === 'true');
+    await s.page.waitForFunction(() => document.querySelector('[data-testid="play"]')!.getAttribute('aria-pressed') === 'false', undefined, { timeout: 30_000 });
     await expect.poll(() => figureFrame(s.page), { timeout: 5_000 }).toBe(to - 1);
+    const seen = await s.page.evaluate(() => (window as unknown as { ppFrames: number[] }).ppFrames);
+    // From the path's first frame forward to its last, and through it: a playback step is at
+    // most a quarter second (30 frames at 120 fps), so a longer path shows frames in between.
+    // (the click puts the cursor on the first frame; had it been there already, no redraw)
+    expect(seen[0]).toBeGreaterThanOrEqual(from - 1);
+    expect(seen[0]).toBeLessThanOrEqual(from - 1 + 30);
+    expect(seen[seen.length - 1]).toBe(to - 1);
+    for (let k = 1; k < seen.length; k++) expect(seen[k]).toBeGreaterThanOrEqual(seen[k - 1]!);
+    expect(to - from).toBeGreaterThan(30);
+    expect(seen.some((f) => f > from - 1 && f < to - 1)).toBe(true);
   });
 
   it('moves the cursor to a motif clicked in the band', async () => {
@@ -389,47 +400,72 @@ describeData('the motion graph of real CMU trials', () => {
   });
 
   it('shows the graph of the 5202-frame kata 135_02 without blocking the page', async () => {
-    // A heartbeat on the main thread: the longest gap between its ticks is the longest block.
-    await s.page.evaluate(() => {
-      const w = window as unknown as { ppGap: number; ppBeat: boolean };
-      w.ppGap = 0;
+    // A heartbeat on the page's thread: a message to itself, answered as soon as the thread is
+    // free. It counts its beats in each phase the graph panel shows; a phase run on the page's
+    // thread would get none, however fast or slow the machine (counted, not timed). The longest
+    // gap between beats is only printed.
+    const startHeartbeat = () => s.page.evaluate(() => {
+      const w = window as unknown as { ppBeats: Record<string, number>; ppBeat: boolean; ppGap: number };
+      w.ppBeats = {};
       w.ppBeat = true;
+      w.ppGap = 0;
+      const status = document.querySelector('[data-testid="graph-status"]')!;
+      const ch = new MessageChannel();
       let last = performance.now();
-      const beat = () => {
+      ch.port1.onmessage = () => {
         const now = performance.now();
         w.ppGap = Math.max(w.ppGap, now - last);
         last = now;
-        if (w.ppBeat) setTimeout(beat, 5);
+        const t = status.textContent ?? '';
+        const phase = /analysing|Analysing/.test(t) ? 'analysing' : /^Reading motion graph… \d+ %/.test(t) ? 'reading' : /^Probe: blocked/.test(t) ? 'blocked' : 'other';
+        w.ppBeats[phase] = (w.ppBeats[phase] ?? 0) + 1;
+        if (w.ppBeat) ch.port2.postMessage(0);
       };
-      beat();
+      ch.port2.postMessage(0);
     });
+    const stopHeartbeat = () => s.page.evaluate(() => {
+      const w = window as unknown as { ppBeats: Record<string, number>; ppBeat: boolean; ppGap: number };
+      w.ppBeat = false;
+      return { beats: w.ppBeats, gap: w.ppGap };
+    });
+
+    // The heartbeat tells: a phase that holds the thread (the status shows it, then 120 ms of
+    // work on the page's thread) gets no beat at all.
+    await startHeartbeat();
+    await s.page.evaluate(async () => {
+      const status = document.querySelector('[data-testid="graph-status"]')!;
+      const before = status.textContent;
+      await new Promise((r) => setTimeout(r, 20));
+      status.textContent = 'Probe: blocked';
+      const t0 = performance.now();
+      while (performance.now() - t0 < 120) { /* a deliberate long task */ }
+      status.textContent = before;
+      await new Promise((r) => setTimeout(r, 20));
+    });
+    const control = await stopHeartbeat();
+    expect(control.beats.blocked ?? 0).toBe(0);
+    expect(control.beats.other).toBeGreaterThan(10);
+
     await s.page.evaluate(() => {
       for (const k of ['plotToGraphMs', 'graphReadMs', 'graphAnalyseMs']) delete document.body.dataset[k];
     });
+    // Beating from before the file is chosen, so no phase of the job can slip by unseen.
+    await startHeartbeat();
     await s.page.setInputFiles('[data-testid="open-files"]', [dataPath('cmu', 'asf', '135.asf'), dataPath('cmu', 'amc', '135_02.amc')]);
     await waitStatus(s.page, /^135_02\.amc — 5202 frames at 120 fps — Z\/Z\* ready$/, 120_000);
-    // From here on the page runs the graph job (the parse and the plot are done).
-    await s.page.evaluate(() => { (window as unknown as { ppGap: number }).ppGap = 0; });
     await waitGraph(s.page, '135_02.amc', 120_000);
+    const { beats, gap } = await stopHeartbeat();
     await s.page.waitForFunction(() => document.body.dataset.plotToGraphMs !== undefined && document.body.dataset.graphReadMs !== undefined);
     const m = await s.page.evaluate(() => {
       const d = document.body.dataset;
-      return { plotToGraphMs: d.plotToGraphMs, graphReadMs: d.graphReadMs, graphAnalyseMs: d.graphAnalyseMs, gap: (window as unknown as { ppGap: number }).ppGap };
+      return { plotToGraphMs: d.plotToGraphMs, graphReadMs: d.graphReadMs, graphAnalyseMs: d.graphAnalyseMs };
     });
-    // The heartbeat does see a block (so a short gap above is a measurement).
-    const blocked = await s.page.evaluate(async () => {
-      const w = window as unknown as { ppGap: number; ppBeat: boolean };
-      w.ppGap = 0;
-      const t0 = performance.now();
-      while (performance.now() - t0 < 120) { /* a deliberate long task */ }
-      await new Promise((r) => setTimeout(r, 50));
-      w.ppBeat = false;
-      return w.ppGap;
-    });
-    expect(blocked).toBeGreaterThan(100);
+    // The page answered all along: while D and D* were read, and while the worker analysed.
+    expect(beats.reading ?? 0, JSON.stringify(beats)).toBeGreaterThan(3);
+    expect(beats.analysing ?? 0, JSON.stringify(beats)).toBeGreaterThan(3);
     const g = await drawnGraph(s.page);
     expect(g.nodes.length).toBeGreaterThan(0);
-    console.log(`[measure] 135_02 (5202 frames, 2601 rows): plot ready → graph shown ${m.plotToGraphMs} ms (reading D/D* ${m.graphReadMs} ms, analysis ${m.graphAnalyseMs} ms in the worker); longest main-thread block meanwhile ${m.gap.toFixed(0)} ms`);
+    console.log(`[measure] 135_02 (5202 frames, 2601 rows): plot ready → graph shown ${m.plotToGraphMs} ms (reading D/D* ${m.graphReadMs} ms, analysis ${m.graphAnalyseMs} ms in the worker); longest main-thread block meanwhile ${gap.toFixed(0)} ms; heartbeats ${JSON.stringify(beats)}`);
     await s.page.locator('#graph-panel').scrollIntoViewIfNeeded();
     await shot(s.page, '46-graph-cmu-135_02');
   });
