@@ -1,9 +1,11 @@
 /**
  * Hosting: the built site on a plain static host under a sub-path (no special headers, so not
- * cross-origin isolated) works; after a first visit the service worker opens it offline (and
- * supplies the isolation headers itself); no request ever leaves the app's own origin.
+ * cross-origin isolated) works; after a first visit the service worker opens it with the
+ * network cut off (and supplies the isolation headers itself): the page, the demo and a
+ * dropped file all work; no request ever leaves the app's own origin.
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import { synthesize } from '../../src/mocap/synth';
 import { openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { lagProfile } from './pixels';
 
@@ -32,7 +34,7 @@ describe('hosting', () => {
     await shot(s.page, '30-plain-host');
   });
 
-  it('opens offline after the first visit, isolated by its service worker', async () => {
+  it('works with the network cut off after the first visit: the page, the demo and a dropped file', async () => {
     const sw = await s.page.evaluate(async () => {
       const reg = await navigator.serviceWorker.ready;
       // installed, its cache filled and in control
@@ -45,15 +47,40 @@ describe('hosting', () => {
     });
     expect(sw.cache).toMatch(/^pp-[0-9a-f]{12}$/);
     expect(sw.files).toBeGreaterThan(5);
+    // No network at all: the context is offline, and every request that still reaches the
+    // network is aborted. (Whether navigator.onLine follows differs between Chromium builds:
+    // the test checks what the page does, not the flag.)
+    const aborted: string[] = [];
     await s.context.setOffline(true);
+    await s.context.route('**/*', (route) => { aborted.push(route.request().url()); return route.abort('internetdisconnected'); });
     try {
       await s.page.reload();
       await waitStatus(s.page, /^walking — 720 frames at 120 fps — Z\/Z\* ready$/);
       await waitPlotComplete(s.page);
-      expect(await s.page.evaluate(() => navigator.onLine)).toBe(false);
       expect(await s.page.evaluate(() => crossOriginIsolated)).toBe(true);
+      const p = lagProfile(await plotPixels(s.page), 720);
+      expect(p.red[0]!).toBeGreaterThan(200);
       await shot(s.page, '31-offline');
+      // A motion file dropped on the page is read (parse worker) and plotted (similarity workers).
+      const jj = synthesize('jumping-jacks', { duration: 3 });
+      await s.page.evaluate((fs) => {
+        const dt = new DataTransfer();
+        for (const f of fs) dt.items.add(new File([f.text], f.name, { type: 'text/plain' }));
+        const target = document.querySelector('.figure-panel')!;
+        target.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt, bubbles: true }));
+        target.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
+        target.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }, [{ name: 'jacks.asf', text: jj.asf }, { name: 'jacks.amc', text: jj.amc }]);
+      await waitStatus(s.page, /^jacks\.amc — 360 frames at 120 fps — Z\/Z\* ready$/);
+      await waitPlotComplete(s.page);
+      const q = lagProfile(await plotPixels(s.page), 360);
+      // Jumping jacks: symmetric poses, a white identity axis.
+      expect(q.red[0]!).toBeGreaterThan(200);
+      expect(q.cyan[0]!).toBeGreaterThan(0.8 * q.red[0]!);
+      // The page did not get its files from the network: what reached it was refused.
+      console.log(`[hosting e2e] offline: ${aborted.length} requests refused by the test's route${aborted.length ? ` (${[...new Set(aborted.map((u) => new URL(u).pathname))].join(', ')})` : ''}`);
     } finally {
+      await s.context.unroute('**/*');
       await s.context.setOffline(false);
     }
   });
