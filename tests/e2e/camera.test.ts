@@ -8,9 +8,8 @@
  * frames the test drew, the same result twice (once on a busy page), and every frame of a real
  * mp4 when present. How fast the pipeline runs is printed, not asserted.
  *
- * It uses the shared build (tests/e2e/setup.ts) when the page mounts the camera panel; until
- * then it builds a one-panel page of its own from the same sources. PP_CAMERA_SITE=<url> tests
- * another served build instead.
+ * It uses the shared build (tests/e2e/setup.ts); PP_CAMERA_SITE=<url> tests another served
+ * build instead.
  */
 import { chromium, type BrowserContext, type Page } from 'playwright-core';
 import { closeSync, existsSync, mkdirSync, mkdtempSync, openSync, rmSync, writeFileSync, writeSync } from 'node:fs';
@@ -22,10 +21,9 @@ import { centroid, maskMoments } from '../../src/camera/grid';
 import { growShrink } from '../../src/camera/image';
 import { decodeNpy } from '../../src/similarity/npy';
 import { y4mFrame, y4mHeader } from '../../src/camera/y4m';
-import { DATA_DIR, PROJECT_ROOT } from '../dataDir';
+import { DATA_DIR } from '../dataDir';
 import { writeWebm } from '../webm';
 import { ARTIFACTS } from './browser';
-import { serveStatic, type StaticServer } from './server';
 
 const W = 640;
 const H = 480;
@@ -43,7 +41,6 @@ interface Truth { area: number; cx: number; cy: number }
 let work = '';
 let y4m = '';
 let siteUrl = '';
-let ownServer: StaticServer | null = null;
 let truth: Truth[] = [];
 
 /** The truth the pipeline should find: the drawn figure closed by the same grow/shrink. */
@@ -71,25 +68,6 @@ function writeClip(path: string): void {
   const buf = new Uint8Array(W * H * 3 / 2 + 6);
   for (let k = 0; k < TOTAL; k++) writeSync(fd, y4mFrame(figureFrame(performancePose(PERF, k), W, H, bg, 3, k + 1), W, H, buf));
   closeSync(fd);
-}
-
-/** A one-panel page built from the project's sources, for when the page does not mount the panel yet. */
-async function buildHarness(dir: string): Promise<string> {
-  const { build } = await import('vite');
-  const root = join(dir, 'harness');
-  mkdirSync(root, { recursive: true });
-  const panel = join(PROJECT_ROOT, 'src', 'views', 'cameraPanel.ts').replace(/\\/g, '/');
-  writeFileSync(join(root, 'index.html'), `<!doctype html><html><head><meta charset="utf-8"><title>camera</title><link rel="icon" href="data:,"></head>
-<body><p data-testid="status">camera harness</p><section id="camera-panel"></section>
-<script type="module">import { mountCameraPanel } from '${panel}'; mountCameraPanel(document.querySelector('#camera-panel'));</script></body></html>`);
-  await build({
-    root, configFile: false, logLevel: 'warn', base: './',
-    worker: { format: 'es' },
-    server: { fs: { allow: [PROJECT_ROOT, root] } },
-    build: { outDir: join(root, 'dist'), target: 'es2022', chunkSizeWarningLimit: 12_000, assetsInlineLimit: (f: string) => (f.endsWith('.wasm') ? false : undefined) },
-  });
-  ownServer = await serveStatic(join(root, 'dist'));
-  return ownServer.url;
 }
 
 async function launch(extra: string[]): Promise<{ context: BrowserContext; page: Page; problems: string[]; close(): Promise<void> }> {
@@ -161,23 +139,10 @@ beforeAll(async () => {
   y4m = join(work, 'figure.y4m');
   writeClip(y4m);
   truth = Array.from({ length: TOTAL }, (_, k) => truthOf(k));
-  if (process.env.PP_CAMERA_SITE) { siteUrl = process.env.PP_CAMERA_SITE; return; }
-  const site = inject('site');
-  // Does the page mount the camera panel? (It will once src/main.ts calls mountCameraPanel.)
-  const probe = await launch([]);
-  let hasPanel = false;
-  try {
-    await probe.page.goto(site.isolated);
-    hasPanel = await probe.page.waitForSelector('[data-testid="camera-start"]', { timeout: 15_000 }).then(() => true, () => false);
-  } finally {
-    await probe.close();
-  }
-  siteUrl = hasPanel ? site.isolated : await buildHarness(work);
-  if (!hasPanel) console.warn('[camera e2e] the page does not mount the camera panel yet: testing a one-panel build of src/views/cameraPanel.ts');
+  siteUrl = process.env.PP_CAMERA_SITE ?? inject('site').isolated;
 }, 180_000);
 
-afterAll(async () => {
-  await ownServer?.close();
+afterAll(() => {
   if (work) rmSync(work, { recursive: true, force: true });
 });
 
@@ -455,7 +420,8 @@ describe('camera panel with the fake webcam', () => {
       // The rest still works: the button can be pressed again, files can be opened, the page answers.
       expect(await page.isEnabled('[data-testid="camera-start"]')).toBe(true);
       expect(await page.isEnabled('[data-testid="video-file"]')).toBe(true);
-      expect(await page.textContent('[data-testid="status"]')).toBeTruthy();
+      await page.click('[data-testid="demo-jumping-jacks"]');
+      await page.waitForFunction(() => /^jumping-jacks — \d+ frames at 120 fps — Z\/Z\* ready$/.test(document.querySelector('[data-testid="status"]')?.textContent ?? ''), undefined, { timeout: 30_000 });
       expect(s.problems).toEqual([]);
     } finally {
       await s.close();
