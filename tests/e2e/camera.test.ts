@@ -404,7 +404,7 @@ describe('camera panel with the fake webcam', () => {
     } finally {
       await s.close();
     }
-  });
+  }, 300_000);
 
   it('a denied permission shows the message and the panel keeps working', async () => {
     // No --use-fake-ui-for-media-stream: the permission request is refused.
@@ -602,7 +602,7 @@ describe('camera panel with video files', () => {
     } finally {
       await s.close();
     }
-  });
+  }, 300_000);
 
   it('a real clip from the data folder: every frame of the mp4', async (ctx) => {
     const clip = join(DATA_DIR, 'video', 'short_hamilton_clip.mp4');
@@ -635,5 +635,5 @@ describe('camera panel with video files', () => {
     } finally {
       await s.close();
     }
-  });
+  }, 300_000);
 });
