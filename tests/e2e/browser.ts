@@ -91,3 +91,28 @@ export async function plotPixels(page: Page, every = 1): Promise<PlotPixels> {
 export async function attr(page: Page, testid: string, name: string): Promise<string | null> {
   return page.getAttribute(`[data-testid="${testid}"]`, name);
 }
+
+/** Drops text files on the page as a user drags them from a file manager. */
+export async function dropFiles(page: Page, files: { name: string; text: string }[]): Promise<void> {
+  await page.evaluate((fs) => {
+    const dt = new DataTransfer();
+    for (const f of fs) dt.items.add(new File([f.text], f.name, { type: 'text/plain' }));
+    const target = document.querySelector('.figure-panel')!;
+    target.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt, bubbles: true }));
+    target.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    target.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, files);
+}
+
+/** The plot's frame axis, from its tick labels: x = x0 + pxPerFrame · frame (CSS pixels). */
+export async function frameAxis(page: Page): Promise<{ pxPerFrame: number; xOf(f: number): number; frameAt(x: number): number }> {
+  const ticks = await page.$$eval('.axis-frames .tick', (ts) => ts.map((t) => {
+    const r = t.querySelector('line')!.getBoundingClientRect();
+    return { f: Number(t.textContent), x: r.left + r.width / 2 };
+  }).filter((t) => Number.isFinite(t.f)));
+  if (ticks.length < 2) throw new Error(`the frame axis shows ${ticks.length} ticks`);
+  const a = ticks[0]!;
+  const z = ticks[ticks.length - 1]!;
+  const k = (z.x - a.x) / (z.f - a.f);
+  return { pxPerFrame: k, xOf: (f) => a.x + (f - a.f) * k, frameAt: (x) => a.f + (x - a.x) / k };
+}

@@ -12,7 +12,7 @@ import { bodyState, mirrorState } from '../../src/mocap/state';
 import { synthesize } from '../../src/mocap/synth';
 import { decodeNpy } from '../../src/similarity/npy';
 import { distanceTileReference } from '../../src/similarity/reference';
-import { attr, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
+import { attr, frameAxis, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { alignment, expectMirrorImage, expectPose, figureProbe, hipAxis } from './figure';
 import { argmaxIn, axisMean, changedShare, lagProfile } from './pixels';
 
@@ -66,19 +66,6 @@ function advanceOf(trace: { now: number; cursor: number }[], fps: number, rate: 
   // The cursor is a whole frame (floor), and the test's callback may run just before or just
   // after playback's in the same animation frame: one step either way.
   return [trace[trace.length - 1]!.cursor - trace[0]!.cursor, expected, 1.01 + worstStep];
-}
-
-/** The frame axis over the plot, from its tick labels: x = x0 + pxPerFrame · frame (CSS px). */
-async function frameAxis(): Promise<{ pxPerFrame: number; xOf(f: number): number; frameAt(x: number): number }> {
-  const ticks = await s.page.$$eval('.axis-frames .tick', (ts) => ts.map((t) => {
-    const r = t.querySelector('line')!.getBoundingClientRect();
-    return { f: Number(t.textContent), x: r.left + r.width / 2 };
-  }).filter((t) => Number.isFinite(t.f)));
-  expect(ticks.length).toBeGreaterThanOrEqual(2);
-  const a = ticks[0]!;
-  const z = ticks[ticks.length - 1]!;
-  const k = (z.x - a.x) / (z.f - a.f);
-  return { pxPerFrame: k, xOf: (f) => a.x + (f - a.f) * k, frameAt: (x) => a.f + (x - a.x) / k };
 }
 
 async function canvasBox() {
@@ -245,13 +232,13 @@ describe('the demo (synthetic motions)', () => {
     expect(Math.max(...axisTicks) - Math.min(...axisTicks)).toBeLessThan(300);
     await shot(s.page, '05-zoomed');
     // A drag pans: the time axis moves by the dragged distance.
-    const axisBefore = await frameAxis();
+    const axisBefore = await frameAxis(s.page);
     await s.page.mouse.move(b.x + b.width * 0.6, b.y + b.height * 0.5);
     await s.page.mouse.down();
     await s.page.mouse.move(b.x + b.width * 0.45, b.y + b.height * 0.5, { steps: 5 });
     await s.page.mouse.up();
     await s.page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-    const axisAfter = await frameAxis();
+    const axisAfter = await frameAxis(s.page);
     // Same scale; every frame now sits 0.15 of the plot's width further left.
     expect(Math.abs(axisAfter.pxPerFrame / axisBefore.pxPerFrame - 1)).toBeLessThan(0.01);
     const f = axisBefore.frameAt(b.x + b.width * 0.5);

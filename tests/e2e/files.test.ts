@@ -16,7 +16,7 @@ import { clipFromAmc } from '../../src/mocap/clip';
 import { jointPositions } from '../../src/mocap/kinematics';
 import { bodyState } from '../../src/mocap/state';
 import { dataPath, describeData } from '../dataDir';
-import { attr, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type PlotPixels, type Session } from './browser';
+import { attr, dropFiles, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type PlotPixels, type Session } from './browser';
 import { alignment, expectMirrorImage, expectPose, figureProbe, hipAxis } from './figure';
 import { changedShare, lagProfile } from './pixels';
 
@@ -216,14 +216,7 @@ describeData('real CMU files', () => {
       { name: '09.asf', text: readFileSync(asf('09'), 'utf8') },
       { name: '09_06.amc', text: readFileSync(amc('09_06'), 'utf8') },
     ];
-    await s.page.evaluate((fs) => {
-      const dt = new DataTransfer();
-      for (const f of fs) dt.items.add(new File([f.text], f.name, { type: 'text/plain' }));
-      const target = document.querySelector('.figure-panel')!;
-      target.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt, bubbles: true }));
-      target.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
-      target.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }, files);
+    await dropFiles(s.page, files);
     await waitStatus(s.page, /^09_06\.amc — 141 frames at 120 fps — Z\/Z\* ready$/);
     expect(await s.page.isHidden('#drop-overlay')).toBe(true);
   });

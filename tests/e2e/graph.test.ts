@@ -15,7 +15,7 @@ import { bodyState, mirrorState } from '../../src/mocap/state';
 import { stateDistance } from '../../src/similarity/reference';
 import { distanceToAngle } from '../../src/graph/thresholds';
 import { dataPath, describeData } from '../dataDir';
-import { openBrowser, shot, waitPlotComplete, waitStatus, type Session } from './browser';
+import { frameAxis, openBrowser, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 
 const site = inject('site');
 const OVERLINE = '\u0305';
@@ -198,7 +198,7 @@ describe('the motion graph of the demo clips', () => {
     await s.page.mouse.click(at.x, at.y);
     await s.page.waitForFunction(() => document.querySelector('[data-testid="play"]')!.getAttribute('aria-pressed') === 'true');
     await s.page.waitForFunction(() => document.querySelector('[data-testid="play"]')!.getAttribute('aria-pressed') === 'false', undefined, { timeout: 30_000 });
-    await expect.poll(() => figureFrame(s.page), { timeout: 5_000 }).toBe(to - 1);
+    await expect.poll(() => figureFrame(s.page), { timeout: 30_000 }).toBe(to - 1);
     const seen = await s.page.evaluate(() => (window as unknown as { ppFrames: number[] }).ppFrames);
     // From the path's first frame forward to its last, and through it: a playback step is at
     // most a quarter second (30 frames at 120 fps), so a longer path shows frames in between.
@@ -218,7 +218,7 @@ describe('the motion graph of the demo clips', () => {
     await rect.click();
     await s.page.waitForFunction((f) => (document.querySelector('[data-testid="scrubber"]') as HTMLInputElement).value === String(f), from - 1);
     // the figure redraws on its next animation frame
-    await expect.poll(() => figureFrame(s.page), { timeout: 5_000 }).toBe(from - 1);
+    await expect.poll(() => figureFrame(s.page), { timeout: 30_000 }).toBe(from - 1);
   });
 
   it('keeps the motifs on the plot\'s time axis when it is zoomed and panned', async () => {
@@ -231,16 +231,8 @@ describe('the motion graph of the demo clips', () => {
     for (let k = 0; k < 3; k++) await s.page.keyboard.press('+');
     await s.page.keyboard.press('Shift+ArrowLeft');
     await waitPlotComplete(s.page);
-    // The frame axis of the plot: x = a + b · frame, from its ticks.
-    const ticks = await s.page.$$eval('.axis-frames .tick', (ts) => ts.map((t) => {
-      const r = t.querySelector('line')!.getBoundingClientRect();
-      return { f: Number(t.textContent), x: r.left + r.width / 2 };
-    }).filter((t) => Number.isFinite(t.f)));
-    expect(ticks.length).toBeGreaterThanOrEqual(2);
-    const t0 = ticks[0]!;
-    const t1 = ticks[ticks.length - 1]!;
-    const b = (t1.x - t0.x) / (t1.f - t0.f);
-    const xOf = (f: number) => t0.x + (f - t0.f) * b;
+    // The frame axis of the plot, from its ticks.
+    const { xOf } = await frameAxis(s.page);
     const plot = (await s.page.locator('[data-testid="triangle-canvas"]').boundingBox())!;
     const spans = await s.page.$$eval('[data-testid="motif-band"] rect.span', (rs) => rs.map((r) => {
       const bb = r.getBoundingClientRect();

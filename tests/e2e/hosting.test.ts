@@ -6,7 +6,7 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { synthesize } from '../../src/mocap/synth';
-import { openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
+import { dropFiles, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { lagProfile } from './pixels';
 
 const site = inject('site');
@@ -63,14 +63,7 @@ describe('hosting', () => {
       await shot(s.page, '31-offline');
       // A motion file dropped on the page is read (parse worker) and plotted (similarity workers).
       const jj = synthesize('jumping-jacks', { duration: 3 });
-      await s.page.evaluate((fs) => {
-        const dt = new DataTransfer();
-        for (const f of fs) dt.items.add(new File([f.text], f.name, { type: 'text/plain' }));
-        const target = document.querySelector('.figure-panel')!;
-        target.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt, bubbles: true }));
-        target.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
-        target.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-      }, [{ name: 'jacks.asf', text: jj.asf }, { name: 'jacks.amc', text: jj.amc }]);
+      await dropFiles(s.page, [{ name: 'jacks.asf', text: jj.asf }, { name: 'jacks.amc', text: jj.amc }]);
       await waitStatus(s.page, /^jacks\.amc — 360 frames at 120 fps — Z\/Z\* ready$/);
       await waitPlotComplete(s.page);
       const q = lagProfile(await plotPixels(s.page), 360);
