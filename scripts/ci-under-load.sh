@@ -41,7 +41,7 @@ for k in $(seq 1 "$RUNS"); do
   start=$(date +%s)
   if (cd "$CLONE" && bash .ci/run) >"$LOGS/run$k.log" 2>&1; then result=green; else result=RED; failed=$((failed + 1)); fi
   seconds=$(( $(date +%s) - start ))
-  tests=$(grep -aE '^ *Tests ' "$LOGS/run$k.log" | sed 's/\x1b\[[0-9;]*m//g' | tr -s ' ' | paste -sd ';' -)
+  tests=$(sed 's/\x1b\[[0-9;]*m//g' "$LOGS/run$k.log" | grep -aE '^ *Tests ' | tr -s ' ' | paste -sd ';' - || true)
   printf 'run %d: %s in %dm%02ds (load average %s) —%s\n' "$k" "$result" $((seconds / 60)) $((seconds % 60)) \
     "$(cut -d' ' -f1-3 /proc/loadavg)" "${tests:- no test summary}"
   if [ "$result" = RED ]; then

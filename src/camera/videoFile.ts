@@ -61,7 +61,9 @@ export async function openVideoFrames(file: File, video: HTMLVideoElement): Prom
 }
 
 function decoderFrames(bytes: Uint8Array, track: VideoTrack, config: VideoDecoderConfig): VideoFrames {
-  const open = new Set<VideoDecoder>();
+  /** Each running frames() loop: its decoder, and how to wake it when it must stop. */
+  const running = new Map<VideoDecoder, () => void>();
+  let closed = false;
   return {
     method: 'decoder',
     frameCount: track.samples.length,
@@ -73,15 +75,15 @@ function decoderFrames(bytes: Uint8Array, track: VideoTrack, config: VideoDecode
       const nudge = () => { const w = wake; wake = null; w?.(); };
       const decoder = new VideoDecoder({
         output: (f) => { ready.push(f); nudge(); },
-        error: (e) => { failure = e instanceof Error ? e : new Error(String(e)); nudge(); },
+        error: (e) => { if (!closed) failure = e instanceof Error ? e : new Error(String(e)); nudge(); },
       });
-      open.add(decoder);
+      running.set(decoder, nudge);
       decoder.configure(config);
       let next = 0;
       let index = 0;
       let flushing = false;
       try {
-        for (;;) {
+        while (!closed) {
           while (next < track.samples.length && decoder.decodeQueueSize < DECODE_AHEAD && ready.length < DECODE_AHEAD) {
             const s = track.samples[next++]!;
             decoder.decode(new EncodedVideoChunk({
@@ -106,13 +108,14 @@ function decoderFrames(bytes: Uint8Array, track: VideoTrack, config: VideoDecode
         }
       } finally {
         for (const f of ready) f.close();
-        open.delete(decoder);
+        running.delete(decoder);
         if (decoder.state !== 'closed') decoder.close();
       }
     },
     close() {
-      for (const d of open) if (d.state !== 'closed') d.close();
-      open.clear();
+      // Stops every loop: each wakes, finds `closed` and ends (its finally closes its decoder).
+      closed = true;
+      for (const wake of [...running.values()]) wake();
     },
   };
 }

@@ -1,6 +1,6 @@
 /**
  * Joint names: the thesis's 15-link model, BVH releases mapped onto it, and left/right twins
- * found by name (MATH.md §1, §3).
+ * found by name (docs/conventions.md, "The body state Ψ" and "The mirror W").
  */
 import type { Side } from './types';
 
@@ -18,7 +18,7 @@ export const CMU_BONES = [
   'rclavicle', 'rhumerus', 'rradius', 'rwrist', 'rhand', 'rfingers', 'rthumb',
 ];
 
-/** cgspeed "Hips" release (MATH.md §1). */
+/** cgspeed "Hips" release. */
 const CGSPEED: Record<string, string> = {
   Hips: 'root', LowerBack: 'lowerback', Spine: 'upperback', Spine1: 'thorax', Neck: 'lowerneck',
   Neck1: 'upperneck', Head: 'head',

@@ -400,10 +400,10 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     if (capturing || !hasBackground || !worker || !session) { lastPresented = -1; return; }
     if (session.full) { stopAll('The recording is full; export it, then start again.'); return; }
     if (meta) {
-      if (lastPresented >= 0 && meta.presentedFrames > lastPresented + 1) dropped += meta.presentedFrames - lastPresented - 1;
+      if (lastPresented >= 0 && meta.presentedFrames > lastPresented + 1) countDropped(meta.presentedFrames - lastPresented - 1);
       lastPresented = meta.presentedFrames;
     }
-    if (inFlight >= MAX_IN_FLIGHT) { dropped++; return; }
+    if (inFlight >= MAX_IN_FLIGHT) { countDropped(1); return; }
     if (!video.videoWidth) return;
     const tg = performance.now();
     // The frame's own timestamp when the browser gives it (camera or file), else the callback's.
@@ -424,6 +424,11 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     msGrab = ema(msGrab, performance.now() - tg);
     inFlight++;
     worker.postMessage(req, transfer);
+  }
+
+  function countDropped(n: number): void {
+    dropped += n;
+    root.dataset.dropped = String(dropped);
   }
 
   function scheduleFrame(): void {
@@ -764,7 +769,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     }
     if (destroyed) { stream.getTracks().forEach((t) => t.stop()); return; }
     fileName = '';
-    dropped = 0;
+    countDropped(-dropped);
     picture.hidden = true;
     video.srcObject = stream;
     try { await video.play(); } catch { /* autoplay of a muted stream is allowed; metadata follows */ }
@@ -800,7 +805,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     const run = videoRun;
     setState('starting');
     hasBackground = false;
-    dropped = 0;
+    countDropped(-dropped);
     root.dataset.background = 'none';
     root.dataset.videoDone = 'false';
     fileName = file.name;

@@ -1,6 +1,7 @@
 /**
- * The Z/Z* triangle (MATH.md §5): d3 axes over a canvas, rotated 45° with the identity axis at
- * the bottom and time to the right. Generic over where the values come from:
+ * The Z/Z* triangle (docs/conventions.md, "The Z/Z* plot"): d3 axes over a canvas, rotated 45°
+ * with the identity axis at the bottom and time to the right. Generic over where the values
+ * come from:
  *
  *   const view = mountTriangle(container, { title: 'Z/Z* plot' });
  *   view.setSource({
@@ -90,7 +91,7 @@ export interface TriangleView {
   /** An externally hovered pair (e.g. from another view), or null. */
   setHover(cell: { i: number; j: number } | null): void;
   setChannels(c: Channels): void;
-  /** θ½ in degrees, or 'auto' (the median rule, MATH.md §4). */
+  /** θ½ in degrees, or 'auto' (the median rule of src/similarity/sensitivity.ts). */
   setThetaHalf(t: number | 'auto'): void;
   zoomBy(factor: number): void;
   resetZoom(): void;

@@ -194,7 +194,7 @@ describeData('analyze on real CMU trials', () => {
     // Reading a 312 KB file is work: not a zero or a stale value.
     expect(r.timings.parse_ms).toBeGreaterThan(0);
 
-    // motion graph (issue 4): walking is an anti-phase cycle with A and A* joined both ways
+    // motion graph: walking is an anti-phase cycle with A and A* joined both ways
     expect(r.classification.labels).toContain('anti-phase-cycle');
     expect(r.classification.period_s).toBeGreaterThan(0.9);
     expect(r.classification.period_s).toBeLessThan(1.3);
