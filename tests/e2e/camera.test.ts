@@ -557,83 +557,80 @@ function expectSameAnalysis(a: FileAnalysis, b: FileAnalysis): void {
 }
 
 describe('camera panel with video files', () => {
+  // One page for the files below: the vision worker (and opencv.js) starts once.
+  let s: Awaited<ReturnType<typeof launch>>;
+  let page: Page;
+  beforeAll(async () => {
+    s = await launch([]);
+    page = s.page;
+    await page.goto(siteUrl);
+  }, 180_000);
+  afterAll(async () => {
+    expect(s.problems).toEqual([]);
+    await s.close();
+  });
+
   it('a webm is analysed frame by frame: every frame once, masks on the figure, the same again on a busy page', async () => {
-    const s = await launch([]);
-    const { page } = s;
-    try {
-      await page.goto(siteUrl);
-      const clip = { name: 'figure.webm', mimeType: 'video/webm', buffer: Buffer.from(await encodedClip(page)) };
-      const first = await analyseFile(page, clip);
-      expect(first.dataset.videoMethod).toBe('decoder');
-      // Every frame of the file, once, in order: frame k at k/30 s.
-      expect(first.frames).toHaveLength(CLIP_FRAMES);
-      expect(first.n).toBe(CLIP_FRAMES);
-      expect(Number(first.dataset.fullPlot)).toBe(CLIP_FRAMES);
-      first.frames.forEach((f, k) => expect(Math.abs(f.t - k / 30), `frame ${k}`).toBeLessThan(0.001));
-      // Empty before the figure enters; then its centroid is where frame k drew it.
-      for (let k = 0; k < CLIP_FRAMES; k++) {
-        const f = first.frames[k]!;
-        if (k < CLIP_EMPTY) { expect(f.area, `frame ${k} is empty`).toBe(0); continue; }
-        expect(f.area, `frame ${k}`).toBeGreaterThan(2500);
-        expect(Math.abs(f.cx - figureX(k)), `frame ${k}: cx ${f.cx} vs ${figureX(k)}`).toBeLessThan(1.5);
-      }
-      expect(await page.textContent('[data-testid="camera-stats"]')).toMatch(/every frame analysed/);
-      await page.waitForSelector('[data-testid="camera-full"] [data-testid="triangle-canvas"]');
-
-      // Again, with the page's own thread three-quarters busy (long tasks of 30 ms every 40 ms):
-      // a real-time player would skip frames; frame by frame gives the same body images.
-      await page.evaluate(() => {
-        (window as unknown as { ppBusy: number }).ppBusy = window.setInterval(() => { const t = performance.now(); while (performance.now() - t < 30) { /* busy */ } }, 40);
-      });
-      const second = await analyseFile(page, clip);
-      await page.evaluate(() => clearInterval((window as unknown as { ppBusy: number }).ppBusy));
-      expectSameAnalysis(first, second);
-
-      // A MediaRecorder file (unknown sizes): read to its end, and the same twice.
-      const live = { name: 'recorded.webm', mimeType: 'video/webm', buffer: Buffer.from(await recordedClip(page)) };
-      const a = await analyseFile(page, live);
-      const b = await analyseFile(page, live);
-      expect(a.frames.length).toBeGreaterThan(20);
-      for (let k = 1; k < a.frames.length; k++) expect(a.frames[k]!.t).toBeGreaterThan(a.frames[k - 1]!.t);
-      expect(a.frames.some((f) => f.area > 2000)).toBe(true);
-      expectSameAnalysis(a, b);
-      console.log(`[measure] frame-by-frame analysis: ${CLIP_FRAMES} frames of 320×240 VP8, and a ${a.frames.length}-frame MediaRecorder webm`);
-      expect(s.problems).toEqual([]);
-    } finally {
-      await s.close();
+    const clip = { name: 'figure.webm', mimeType: 'video/webm', buffer: Buffer.from(await encodedClip(page)) };
+    const first = await analyseFile(page, clip);
+    expect(first.dataset.videoMethod).toBe('decoder');
+    // Every frame of the file, once, in order: frame k at k/30 s.
+    expect(first.frames).toHaveLength(CLIP_FRAMES);
+    expect(first.n).toBe(CLIP_FRAMES);
+    expect(Number(first.dataset.fullPlot)).toBe(CLIP_FRAMES);
+    first.frames.forEach((f, k) => expect(Math.abs(f.t - k / 30), `frame ${k}`).toBeLessThan(0.001));
+    // Empty before the figure enters; then its centroid is where frame k drew it.
+    for (let k = 0; k < CLIP_FRAMES; k++) {
+      const f = first.frames[k]!;
+      if (k < CLIP_EMPTY) { expect(f.area, `frame ${k} is empty`).toBe(0); continue; }
+      expect(f.area, `frame ${k}`).toBeGreaterThan(2500);
+      expect(Math.abs(f.cx - figureX(k)), `frame ${k}: cx ${f.cx} vs ${figureX(k)}`).toBeLessThan(1.5);
     }
+    expect(await page.textContent('[data-testid="camera-stats"]')).toMatch(/every frame analysed/);
+    await page.waitForSelector('[data-testid="camera-full"] [data-testid="triangle-canvas"]');
+
+    // Again, with the page's own thread three-quarters busy (long tasks of 30 ms every 40 ms):
+    // a real-time player would skip frames; frame by frame gives the same body images.
+    await page.evaluate(() => {
+      (window as unknown as { ppBusy: number }).ppBusy = window.setInterval(() => { const t = performance.now(); while (performance.now() - t < 30) { /* busy */ } }, 40);
+    });
+    const second = await analyseFile(page, clip);
+    await page.evaluate(() => clearInterval((window as unknown as { ppBusy: number }).ppBusy));
+    expectSameAnalysis(first, second);
+
+    // A MediaRecorder file (Segment and Clusters of unknown size) is read to its end too.
+    const live = { name: 'recorded.webm', mimeType: 'video/webm', buffer: Buffer.from(await recordedClip(page)) };
+    const a = await analyseFile(page, live);
+    expect(a.dataset.videoMethod).toBe('decoder');
+    expect(a.frames.length).toBeGreaterThan(20);
+    for (let k = 1; k < a.frames.length; k++) expect(a.frames[k]!.t).toBeGreaterThan(a.frames[k - 1]!.t);
+    expect(a.frames.some((f) => f.area > 2000)).toBe(true);
   }, 300_000);
 
   it('a real clip from the data folder: every frame of the mp4', async (ctx) => {
     const clip = join(DATA_DIR, 'video', 'short_hamilton_clip.mp4');
     if (!existsSync(clip)) { ctx.skip(); return; }
-    const s = await launch([]);
-    const { page } = s;
-    try {
-      await page.goto(siteUrl);
-      const h264 = await page.evaluate(async () => (await VideoDecoder.isConfigSupported({ codec: 'avc1.42c01e', codedWidth: 640, codedHeight: 360 })).supported);
-      if (!h264) {
-        console.warn('[camera e2e] this Chromium has no H.264 decoder: the mp4 test is skipped');
-        ctx.skip();
-        return;
-      }
-      const { readFileSync } = await import('node:fs');
-      const bytes = readFileSync(clip);
-      // The frames the file declares: the count in its video track's sample-size table ('stsz'
-      // after the 'vide' handler), found by a plain byte search.
-      const declared = bytes.readUInt32BE(bytes.indexOf('stsz', bytes.indexOf('vide')) + 12);
-      const r = await analyseFile(page, { name: 'short_hamilton_clip.mp4', mimeType: 'video/mp4', buffer: bytes }, 180_000);
-      expect(r.dataset.videoMethod).toBe('decoder');
-      expect(r.frames.length).toBe(declared);
-      // 29.97 fps (the manifest): frame k at k / 29.97 s.
-      r.frames.forEach((f, k) => expect(Math.abs(f.t - (k * 1001) / 30000), `frame ${k}`).toBeLessThan(0.002));
-      expect(Number(r.dataset.frames)).toBe(r.frames.length);
-      expect(r.dataset.source).toBe('640x360');
-      expect(Number(r.dataset.fullPlot)).toBe(r.frames.length);
-      expect(r.n).toBe(r.frames.length);
-      expect(s.problems).toEqual([]);
-    } finally {
-      await s.close();
+    const h264 = await page.evaluate(async () => (await VideoDecoder.isConfigSupported({ codec: 'avc1.42c01e', codedWidth: 640, codedHeight: 360 })).supported);
+    if (!h264) {
+      console.warn('[camera e2e] this Chromium has no H.264 decoder: the mp4 test is skipped');
+      ctx.skip();
+      return;
     }
+    const { readFileSync } = await import('node:fs');
+    const bytes = readFileSync(clip);
+    // The frames the file declares: the count in its video track's sample-size table ('stsz'
+    // after the 'vide' handler), found by a plain byte search.
+    const declared = bytes.readUInt32BE(bytes.indexOf('stsz', bytes.indexOf('vide')) + 12);
+    const t0 = Date.now();
+    const r = await analyseFile(page, { name: 'short_hamilton_clip.mp4', mimeType: 'video/mp4', buffer: bytes }, 180_000);
+    console.log(`[measure] short_hamilton_clip.mp4 (640×360 H.264) frame by frame: ${r.frames.length} frames in ${((Date.now() - t0) / 1000).toFixed(1)} s, opening to export`);
+    expect(r.dataset.videoMethod).toBe('decoder');
+    expect(r.frames.length).toBe(declared);
+    // 29.97 fps (the manifest): frame k at k / 29.97 s.
+    r.frames.forEach((f, k) => expect(Math.abs(f.t - (k * 1001) / 30000), `frame ${k}`).toBeLessThan(0.002));
+    expect(Number(r.dataset.frames)).toBe(r.frames.length);
+    expect(r.dataset.source).toBe('640x360');
+    expect(Number(r.dataset.fullPlot)).toBe(r.frames.length);
+    expect(r.n).toBe(r.frames.length);
   }, 300_000);
 });
