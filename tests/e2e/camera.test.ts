@@ -370,17 +370,24 @@ describe('camera panel with the fake webcam', () => {
       await page.locator('[data-testid="camera-live-plot"]').scrollIntoViewIfNeeded();
       const box = (await page.locator('[data-testid="camera-live-plot"]').boundingBox())!;
       // Glide in from outside the plot so the canvas sees real pointer moves (a move to where
-      // the pointer already is dispatches nothing), over a few points inside the triangle.
+      // the pointer already is dispatches nothing), to points near the identity axis at the
+      // window's right end: the live window ends at the one-arm frame scrubbed to last, whose
+      // last 14 frames all show the figure (where the recording ended depends on the machine).
       const hoverText = () => page.textContent('[data-testid="camera-hover"]');
-      const paired = /frames \d+ .* and \d+ .*Z\*/s;
-      for (const [fx, fy] of [[0.5, 0.7], [0.5, 0.9], [0.4, 0.85], [0.6, 0.8]] as const) {
+      const pairOf = async () => {
+        const m = /frames (\d+) .* and (\d+) .*Z\*/s.exec((await hoverText()) ?? '');
+        return m ? [Number(m[1]), Number(m[2])] as const : null;
+      };
+      let hovered: readonly [number, number] | null = null;
+      for (const [fx, fy] of [[0.97, 0.97], [0.95, 0.96], [0.93, 0.97], [0.96, 0.93]] as const) {
         await page.mouse.move(box.x - 10, box.y + box.height + 10);
         await page.mouse.move(box.x + box.width * fx, box.y + box.height * fy, { steps: 6 });
-        if (paired.test((await hoverText()) ?? '')) break;
-        await page.waitForTimeout(200);
-        if (paired.test((await hoverText()) ?? '')) break;
+        await expect.poll(pairOf, { timeout: 10_000 }).not.toBeNull();
+        hovered = await pairOf();
+        if (rec[hovered![0]]!.area > 0) break;
       }
-      await expect.poll(hoverText).toMatch(paired);
+      console.log(`[camera e2e] hovered frames ${hovered!.join(' and ')} of ${rec.length} (areas ${rec[hovered![0]]!.area}, ${rec[hovered![1]]!.area})`);
+      expect(rec[hovered![0]]!.area, `hovered frames ${hovered}`).toBeGreaterThan(0);
       const drawn = await page.evaluate(() => {
         const c = document.querySelector<HTMLCanvasElement>('[data-testid="hover-i"]')!;
         const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
