@@ -230,12 +230,16 @@ describe('camera panel with the fake webcam', () => {
         const da = Math.abs(r.area / tr.area - 1);
         return dc < 2.5 && da < 0.05 ? dc + 50 * da : Infinity;
       };
-      const head = Math.min(rec.length, 30);
+      // The recording usually starts in the empty stretch (the background is taken when the
+      // scene is empty), where every offset fits: the start is fixed by the first frames that
+      // show the figure, 15 of them, each matching one pose of the clip only.
+      const shown: number[] = [];
+      for (let k = 0; k < rec.length && shown.length < 15; k++) if (rec[k]!.area > 0) shown.push(k);
       let start = 0;
       let startScore = -1;
       for (let c = 0; c < TOTAL; c++) {
         let hits = 0;
-        for (let k = 0; k < head; k++) if (Number.isFinite(matches(k, c + Math.round((rec[k]!.t - rec[0]!.t) * FPS)))) hits++;
+        for (const k of shown) if (Number.isFinite(matches(k, c + Math.round((rec[k]!.t - rec[0]!.t) * FPS)))) hits++;
         if (hits > startScore) { startScore = hits; start = c; }
       }
       const clipIndex = new Int32Array(rec.length);
@@ -485,14 +489,17 @@ async function encodedClip(page: Page): Promise<Uint8Array> {
   return writeWebm(chunks.map((c) => ({ data: new Uint8Array(Buffer.from(c.data, 'base64')), timestamp: c.timestamp, key: c.key })), { width: 320, height: 240 });
 }
 
-/** A few seconds recorded by MediaRecorder (a live WebM: Segment and Clusters of unknown size). */
-async function recordedClip(page: Page): Promise<Uint8Array> {
-  const b64 = await page.evaluate(async () => {
+/**
+ * Two seconds recorded by MediaRecorder: a live WebM (Segment and Clusters of unknown size), or
+ * with `mimeType` 'video/mp4' a fragmented MP4, which the page does not demux itself.
+ */
+async function recordedClip(page: Page, mimeType = 'video/webm;codecs=vp8'): Promise<Uint8Array> {
+  const b64 = await page.evaluate(async (type) => {
     const c = document.createElement('canvas');
     c.width = 320; c.height = 240;
     const g = c.getContext('2d')!;
     const stream = c.captureStream(30);
-    const rec = new MediaRecorder(stream, { mimeType: 'video/webm;codecs=vp8', videoBitsPerSecond: 2_000_000 });
+    const rec = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 2_000_000 });
     const chunks: Blob[] = [];
     rec.ondataavailable = (e) => chunks.push(e.data);
     const t0 = performance.now();
@@ -507,11 +514,11 @@ async function recordedClip(page: Page): Promise<Uint8Array> {
       tick();
     });
     await new Promise<void>((done) => { rec.onstop = () => done(); rec.stop(); });
-    const buf = new Uint8Array(await new Blob(chunks, { type: 'video/webm' }).arrayBuffer());
+    const buf = new Uint8Array(await new Blob(chunks).arrayBuffer());
     let bin = '';
     for (let k = 0; k < buf.length; k += 0x8000) bin += String.fromCharCode(...buf.subarray(k, k + 0x8000));
     return btoa(bin);
-  });
+  }, mimeType);
   return new Uint8Array(Buffer.from(b64, 'base64'));
 }
 
@@ -612,6 +619,19 @@ describe('camera panel with video files', () => {
     expect(a.frames.length).toBeGreaterThan(20);
     for (let k = 1; k < a.frames.length; k++) expect(a.frames[k]!.t).toBeGreaterThan(a.frames[k - 1]!.t);
     expect(a.frames.some((f) => f.area > 2000)).toBe(true);
+
+    // A file the page does not demux (a fragmented MP4, as MediaRecorder writes one) is stepped
+    // through by seeking the browser's player: 30 steps a second, the same result every time.
+    if (await page.evaluate(() => MediaRecorder.isTypeSupported('video/mp4'))) {
+      const fragmented = { name: 'recorded.mp4', mimeType: 'video/mp4', buffer: Buffer.from(await recordedClip(page, 'video/mp4')) };
+      const x = await analyseFile(page, fragmented);
+      expect(x.dataset.videoMethod).toBe('seek');
+      expect(x.frames.length).toBeGreaterThan(20);
+      expect(x.frames.some((f) => f.area > 2000)).toBe(true);
+      expectSameAnalysis(x, await analyseFile(page, fragmented));
+    } else {
+      console.warn('[camera e2e] this Chromium records no MP4: the seeking fallback is not exercised');
+    }
   }, 300_000);
 
   it('a real clip from the data folder: every frame of the mp4', async (ctx) => {
