@@ -73,6 +73,8 @@ function decimate(input: MotionInput, stride: number): Matrices {
 const VALLEY = 0.5;
 /** Reversals must retrace far better than the path's own spread (walking's weak ones do not). */
 const REVERSAL_VALLEY = 0.3;
+/** Steps of an anti-diagonal that may fail in a row before a reversal's line is taken to end. */
+const MAX_MISSES = 2;
 /**
  * A perpendicular ridge away from the axis counts as a path reversal only when nearly exact
  * (its depth ≤ 5 % of the rise before it): the walking trials show faint anti-diagonal
@@ -116,7 +118,10 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
 
   const symmetric = symmetricFrames(m, symDist);
   const still = stillnessSpans(m, stillDist, Math.max(2, sec(th.minStillness)));
-  const turning = turningPoints(m, tau, REVERSAL_VALLEY, leaveMin, Math.max(2, Math.round(minRidge / 3)), sec(0.1));
+  const turning = turningPoints(m, {
+    tau, valley: REVERSAL_VALLEY, leaveMin, minSteps: Math.max(2, Math.round(minRidge / 3)), suppress: sec(0.1),
+    symDist, maxMisses: MAX_MISSES,
+  });
   const ridges = findRidges(m, tau, VALLEY, leaveMin, minRidge);
 
   const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge });
@@ -146,8 +151,12 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   const periodic = family
     .filter((s) => s.period !== undefined && (s.label.endsWith('cycle') || turning.filter((p) => p.t >= s.a && p.t <= s.b).length >= 2))
     .map((s) => ({ a: s.a, b: s.b, period: s.period! }));
+  // A shallow pass through symmetry is a state of the graph only where it is part of an
+  // anti-palindrome (between reversals at A and A*).
+  const anti = family.filter((s) => s.label === 'anti-palindrome');
+  const keyTurns = turning.filter((p) => p.deep || anti.some((s) => p.t >= s.a && p.t <= s.b));
   const graph = buildMotionGraph({
-    m, still, turning, anchors, periodic, symDist, clusterDist, proximity: tau, valley: VALLEY, leaveMin,
+    m, still, turning: keyTurns, anchors, periodic, symDist, clusterDist, proximity: tau, valley: VALLEY, leaveMin,
     mergeFrames: sec(0.1), symmetric, frameOf,
   });
   if (input.rootXZ && input.heading) addMoves(graph, input, offset);
@@ -197,20 +206,21 @@ export function analyzeMotion(input: MotionInput, options?: Partial<GraphThresho
 /**
  * Where to anchor a cycle. Any phase would do for a plain cycle (its start); an anti-phase
  * cycle is anchored at the phase whose mirror comes back most clearly half a period later
- * (smallest ratio D* : D there), so that A and A* are found even when the mirror relation is weak.
+ * against the pose itself — the largest D − D* there: far from the pose (an asymmetric A, well
+ * off the symmetry axis) yet close to its mirror — so that A and A* are found even when the
+ * mirror relation is weak, and never at the mildest phase, which a real walker may pass within
+ * θ_s of symmetric.
  */
 function anchorPhase(m: Matrices, s: Span): number {
   if (s.label !== 'anti-phase-cycle' || !s.period) return s.a;
   const { D, Dstar, n } = m;
   const P = s.period;
   let best = s.a;
-  let bestRatio = Infinity;
+  let bestGap = -Infinity;
   for (let i = s.a; i < Math.min(s.b, s.a + P); i++) {
     for (let j = Math.ceil(i + 0.3 * P); j <= Math.min(n - 1, s.b, Math.floor(i + 0.7 * P)); j++) {
-      const d = D[i * n + j]!;
-      if (d <= 0) continue;
-      const r = Dstar[i * n + j]! / d;
-      if (r < bestRatio) { bestRatio = r; best = i; }
+      const gap = D[i * n + j]! - Dstar[i * n + j]!;
+      if (gap > bestGap) { bestGap = gap; best = i; }
     }
   }
   return best;

@@ -50,16 +50,26 @@ function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['c
   return lag;
 }
 
-/** How many turning points of a kind have frame i within their retraced stretch. */
-function reversalCount(n: number, tps: TurningPoint[], mirrored: boolean): Uint16Array {
+/** How many of the turning points have frame i within their retraced stretch. */
+function reversalCount(n: number, tps: TurningPoint[]): Uint16Array {
   const c = new Uint16Array(n);
   for (const p of tps) {
-    if (p.mirrored !== mirrored) continue;
     const a = Math.max(0, p.t - p.reach);
     const b = Math.min(n - 1, p.t + p.reach);
     for (let i = a; i <= b; i++) c[i]!++;
   }
   return c;
+}
+
+/**
+ * An anti-palindromic cycle turns at A and at A* and passes through X̄ between them: half its
+ * turning points are mirrored. A palindrome with a stray mirrored one is still a palindrome.
+ */
+const ANTI_PALINDROME_SHARE = 0.25;
+
+function mirroredShare(tps: TurningPoint[], a: number, b: number): number {
+  const inside = tps.filter((p) => p.t >= a && p.t <= b);
+  return inside.length ? inside.filter((p) => p.mirrored).length / inside.length : 0;
 }
 
 /** Median of the finite values; undefined when there are none (no ridge, no period). */
@@ -105,13 +115,16 @@ export function familyMotifs(f: FamilyInput): Span[] {
   const { n } = f.m;
   const red = parallelCover(n, f.ridges, new Set(['red', 'white']));
   const cyan = parallelCover(n, f.ridges, new Set(['cyan']));
-  const rev = reversalCount(n, f.turning, false);
-  const mrev = reversalCount(n, f.turning, true);
+  const ordinary = f.turning.filter((p) => !p.mirrored);
+  const mirrored = f.turning.filter((p) => p.mirrored);
+  const rev = reversalCount(n, ordinary);
+  const mrev = reversalCount(n, mirrored);
+  const deep = reversalCount(n, mirrored.filter((p) => p.deep));
   const code = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
-    if (mrev[i]! >= 1) c = Fam.AntiPalindrome;
-    else if (rev[i]! >= 2) c = Fam.Palindrome;
+    if (deep[i]! >= 1) c = Fam.AntiPalindrome;
+    else if (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2) c = Fam.Palindrome;
     else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
     else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
@@ -135,7 +148,12 @@ export function familyMotifs(f: FamilyInput): Span[] {
     let label: MotifLabel;
     switch (r.code as Fam) {
       case Fam.AntiPalindrome: label = 'anti-palindrome'; break;
-      case Fam.Palindrome: label = symmetric ? 'symmetric-palindrome' : 'asymmetric-palindrome'; break;
+      case Fam.Palindrome:
+        // Reversals at A and A* with passes through X̄ between them, mirrored: the red and the
+        // cyan crosshatch 180° out of phase (thesis Fig. 66), anti-palindromic.
+        label = mirroredShare(f.turning, r.a, r.b) >= ANTI_PALINDROME_SHARE ? 'anti-palindrome'
+          : symmetric ? 'symmetric-palindrome' : 'asymmetric-palindrome';
+        break;
       default: label = antiPhase ? 'anti-phase-cycle' : symmetric ? 'symmetric-cycle' : 'asymmetric-cycle';
     }
     // A mirrored half period without a full one in view (a clip under one cycle long).

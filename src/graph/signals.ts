@@ -56,7 +56,32 @@ export interface TurningPoint {
   mirrored: boolean;
   /** Number of anti-diagonal steps that retrace beyond the identity lobe. */
   score: number;
+  /**
+   * For a mirrored reversal: the path went at least twice as far (in angle) from the pass as
+   * the pass is from symmetric — a clear white patch on the axis. Always true for ordinary ones.
+   */
+  deep: boolean;
 }
+
+export interface TurningOptions {
+  /** Proximity d(θ½): the anti-diagonal must stay within it (a light line). */
+  tau: number;
+  /** A step retraces when M(t−k, t+k) ≤ valley · max(D(t−k, t), D(t, t+k)). */
+  valley: number;
+  /** The path has left Ψ_t once it is this far from it (beyond the identity lobe). */
+  leaveMin: number;
+  /** Fewest retracing steps for a reversal. */
+  minSteps: number;
+  /** Of two reversals closer than this (rows), the stronger is kept. */
+  suppress: number;
+  /** A mirrored reversal's centre is a pose within this of symmetric (D*_tt ≤ symDist). */
+  symDist: number;
+  /** Steps in a row that may fail (sensor noise, a hesitation) before the line is taken to end. */
+  maxMisses: number;
+}
+
+/** d ∝ θ² for small angles: twice the angle is four times the distance. */
+const PASS_DEPTH = 4;
 
 /**
  * Turning points: frames t where the path comes back along the way it went
@@ -66,62 +91,103 @@ export interface TurningPoint {
  * Along the anti-diagonal k = 1, 2, … while M(t−k, t+k) ≤ tau, a step counts as retracing
  * when the two states compared agree much better with each other than with Ψ_t
  * (M(t−k, t+k) ≤ valley · max(D(t−k, t), D(t, t+k))) and the path has left Ψ_t by at least
- * leaveMin. A reversal has at least minExtra such steps (stillness and plain motion have none).
- * A mirrored reversal is cyan only: steps where Z retraces too belong to an ordinary one.
+ * leaveMin. A reversal has at least minSteps such steps (stillness and plain motion have none).
+ *
+ * A real subject is never exactly symmetric: the pose it passes through keeps a small
+ * asymmetry A₀ (D*_tt > 0), and since Ψa·WΨb = Sa·Sb − Aa·Ab, every pair mirrored about t
+ * carries the same offset, D*(t−k, t+k) ≈ D*_tt + (what the mirror fails to retrace). The
+ * mirrored test therefore measures the excess over D*_tt (docs/motion-graphs.md §"Real
+ * subjects"). A mirrored reversal is cyan only: steps where Z retraces too belong to an
+ * ordinary one.
  */
-export function turningPoints(
-  m: Matrices, tau: number, valley: number, leaveMin: number, minExtra: number, suppress: number,
-): TurningPoint[] {
+export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
   const { D, Dstar, n } = m;
+  const { tau, valley, leaveMin, minSteps, suppress } = o;
   /**
    * Walks the anti-diagonal of M from t: returns the number of retracing steps and the last
-   * one. Retracing must run on from the identity lobe: the first step that has left Ψ_t
-   * without retracing ends it (a later dip is where the anti-diagonal crosses a parallel
-   * ridge — the path repeated, not reversed). `red` (for mirrored reversals): steps where Z
-   * retraces too are not counted (they are white, an ordinary reversal's).
+   * one. Retracing must run on from the identity lobe: more than maxMisses steps in a row that
+   * have left Ψ_t without retracing end it (a later dip is where the anti-diagonal crosses a
+   * parallel ridge — the path repeated, not reversed). `floor` is subtracted from M (the
+   * pass's own asymmetry, for D*); `red` (mirrored reversals): steps where Z is light too are
+   * not counted (they are white, an ordinary reversal's).
    */
-  const retraceFrom = (M: Float32Array, red: Float32Array | null, t: number, kmax: number, half: number): [number, number] => {
+  const retraceFrom = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number, half: number): [number, number, boolean] => {
     const row = t * n;
     let count = 0;
     let last = 0;
+    let misses = 0;
+    // Steps that left Ψ_t before the line began: a real turn is rounded (a hop, a loop of the
+    // hands), so the retraced line may start a little away from the axis.
+    let gap = 0;
+    let kLeave = 0;
+    let deep = false;
     for (let k = 1; k <= kmax; k++) {
       // Pairs (t − k + half, t + k): centred on t, or on t + ½ when half = 1.
       const lo = t - k + half;
       const hi = t + k;
       if (lo < 0 || hi >= n) break;
-      const a = M[lo * n + hi]!;
+      const a = M[lo * n + hi]! - floor;
       if (a > tau) break;
       const left = Math.max(D[row + lo]!, D[row + hi]!);
       if (left < leaveMin) continue;
-      if (a > valley * left) break;
+      if (kLeave === 0) kLeave = k;
+      // Where Z is light too the step is white (an ordinary reversal's, or a symmetric path's):
+      // a mirrored reversal is cyan.
       if (red && red[lo * n + hi]! <= tau) continue;
+      // And the mirror must explain the pair far better than the pair explains itself (at
+      // least twice as close): in a symmetric motion Z and Z* differ only by noise.
+      // Conversely an ordinary reversal's step is red (or white): where the mirror explains the
+      // pair better it is the anti-phase relation crossing the anti-diagonal, cyan.
+      const ownColour = red ? a <= 0.5 * red[lo * n + hi]! : a <= 2 * Dstar[lo * n + hi]!;
+      // The floor holds along a mirrored line: pairs about the pass are no better mirrors than
+      // the pass itself. Far better ones (D* ≪ D*_tt) are the anti-phase relation crossing the
+      // anti-diagonal (walking in place: the mirror comes back half a period on), not a
+      // reversal through the pass.
+      const floorHolds = floor === 0 || M[lo * n + hi]! >= 0.25 * floor;
+      if (a > valley * left || !ownColour || !floorHolds) {
+        if (count === 0) {
+          // The line must start near the identity lobe (within twice its reach).
+          if (++gap > 2 * kLeave) break;
+        } else if (++misses > o.maxMisses) break;
+        continue;
+      }
+      misses = 0;
       count++;
       last = k;
+      if (left >= PASS_DEPTH * floor) deep = true;
     }
-    return [count, last];
+    // The line must be longer than the gap between it and the identity lobe: a few retracing
+    // steps far out are the anti-diagonal crossing a parallel ridge (a path repeated), not a
+    // reversal.
+    return count > 2 * gap ? [count, last, deep] : [0, 0, false];
   };
   // A reversal between two rows (the plot read at a lower rate than it was recorded) is
   // found from the half-integer centre as well as from the integer one.
-  const retrace = (M: Float32Array, red: Float32Array | null, t: number, kmax: number): [number, number] => {
-    const a = retraceFrom(M, red, t, kmax, 0);
-    const b = retraceFrom(M, red, t, kmax, 1);
+  const retrace = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number): [number, number, boolean] => {
+    const a = retraceFrom(M, red, floor, t, kmax, 0);
+    const b = retraceFrom(M, red, floor, t, kmax, 1);
     return b[0] > a[0] ? b : a;
   };
   const scoreR = new Float64Array(n);
   const scoreM = new Float64Array(n);
   const reachR = new Int32Array(n);
   const reachM = new Int32Array(n);
+  const deepM = new Uint8Array(n);
   for (let t = 1; t < n - 1; t++) {
     const kmax = Math.min(t, n - 1 - t);
     const row = t * n;
-    if (kmax < minExtra) continue;
-    const [cr, er] = retrace(D, null, t, kmax);
+    if (kmax < minSteps) continue;
+    const [cr, er] = retrace(D, null, 0, t, kmax);
     scoreR[t] = cr;
     reachR[t] = er;
-    if (Dstar[row + t]! <= tau) {
-      const [cm, em] = retrace(Dstar, D, t, kmax);
+    const self = Dstar[row + t]!;
+    // The mirrored reversal's centre is a pass through symmetry: a symmetric pose, at a local
+    // minimum of D*_tt.
+    if (self <= o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
+      const [cm, em, deep] = retrace(Dstar, D, self, t, kmax);
       scoreM[t] = cm;
       reachM[t] = em;
+      deepM[t] = deep ? 1 : 0;
     }
   }
   const out: TurningPoint[] = [];
@@ -129,13 +195,13 @@ export function turningPoints(
     // Local maxima of the score within ±radius (a reversal's neighbours retrace a little too).
     for (let t = 1; t < n - 1; t++) {
       const s = score[t]!;
-      if (s < minExtra) continue;
+      if (s < minSteps) continue;
       const radius = Math.max(2, Math.min(suppress, reach[t]! >> 1));
       let best = true;
       for (let u = Math.max(1, t - radius); u <= Math.min(n - 2, t + radius) && best; u++) {
         if (score[u]! > s || (score[u]! === s && u < t)) best = false;
       }
-      if (best) out.push({ t, reach: reach[t]!, mirrored, score: s });
+      if (best) out.push({ t, reach: reach[t]!, mirrored, score: s, deep: !mirrored || deepM[t] === 1 });
     }
   };
   pick(scoreR, reachR, false);

@@ -37,7 +37,7 @@ export interface GraphThresholds {
  */
 export const DEFAULT_THRESHOLDS: Readonly<GraphThresholds> = Object.freeze({
   thetaHalf: 15,
-  thetaS: 12,
+  thetaS: 15,
   minStillness: 0.3,
   stillnessAngle: 4,
   clusterTolerance: 8,

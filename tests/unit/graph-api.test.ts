@@ -35,7 +35,7 @@ describe('analyzeMotion input and thresholds', () => {
       expect(DEFAULT_THRESHOLDS[k]).toBeLessThan(90);
     }
     expect(distanceToAngle(angleToDistance(13))).toBeCloseTo(13, 9);
-    expect(angleToDistance(DEFAULT_THRESHOLDS.thetaS)).toBeCloseTo(1 - Math.cos((12 * Math.PI) / 360), 12);
+    expect(angleToDistance(DEFAULT_THRESHOLDS.thetaS)).toBeCloseTo(1 - Math.cos((DEFAULT_THRESHOLDS.thetaS * Math.PI) / 360), 12);
     expect(() => resolveThresholds({ thetaS: -1 })).toThrow(/thetaS/);
     expect(() => resolveThresholds({ minStillness: Number.NaN })).toThrow(/minStillness/);
     expect(resolveThresholds({ thetaHalf: 20 }).thetaHalf).toBe(20);
