@@ -124,7 +124,7 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   });
   const ridges = findRidges(m, tau, VALLEY, leaveMin, minRidge);
 
-  const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge });
+  const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge, still, sameState: clusterDist });
   const plain = plainMotifs({ n, ridges, turning, still, symmetric, minRun: minRidge, gap: sec(0.1), reversalContrast: RIDGE_REVERSAL_CONTRAST });
 
   // Cycles with nothing that dwells or turns get an anchor at their start.

@@ -34,6 +34,10 @@ export interface FamilyInput {
   gap: number;
   /** Drop runs shorter than this many frames. */
   minRun: number;
+  /** Stillness spans [a, b]: dwells that may belong to a cycle (a stance between moves). */
+  still: [number, number][];
+  /** Two states closer than this are one (the cluster tolerance). */
+  sameState: number;
 }
 
 /** Smallest lag of the parallel ridges of the given colours covering each frame (∞ if none). */
@@ -120,14 +124,24 @@ export function familyMotifs(f: FamilyInput): Span[] {
   const rev = reversalCount(n, ordinary);
   const mrev = reversalCount(n, mirrored);
   const deep = reversalCount(n, mirrored.filter((p) => p.deep));
+  // 1. Per frame: reversals (a deep pass, or recurring ones), else a repeated path, else a
+  // single reversal.
   const code = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
-    if (deep[i]! >= 1) c = Fam.AntiPalindrome;
-    else if (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2) c = Fam.Palindrome;
+    if (deep[i]! >= 1 || rev[i]! + mrev[i]! >= 2) c = Fam.Palindrome;
     else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
-    else if (rev[i]! >= 1) c = Fam.Palindrome;
+    else if (rev[i]! + mrev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
+  }
+  extendOverDwells(f, code);
+  // 2. A run of reversals is anti-palindromic as a whole when its turns at A and A* alternate
+  // with mirrored passes through X̄ (the red and the cyan crosshatch 180° out of phase, thesis
+  // Fig. 66); otherwise only the stretches of clear passes are (the side kicks' turn).
+  for (const r of runs(code, f.gap)) {
+    if (r.code !== Fam.Palindrome) continue;
+    const whole = mirroredShare(f.turning, r.a, r.b) >= ANTI_PALINDROME_SHARE;
+    for (let i = r.a; i <= r.b; i++) if (whole || deep[i]! >= 1) code[i] = Fam.AntiPalindrome;
   }
   const out: Span[] = [];
   for (const r of runs(code, f.gap)) {
@@ -148,12 +162,7 @@ export function familyMotifs(f: FamilyInput): Span[] {
     let label: MotifLabel;
     switch (r.code as Fam) {
       case Fam.AntiPalindrome: label = 'anti-palindrome'; break;
-      case Fam.Palindrome:
-        // Reversals at A and A* with passes through X̄ between them, mirrored: the red and the
-        // cyan crosshatch 180° out of phase (thesis Fig. 66), anti-palindromic.
-        label = mirroredShare(f.turning, r.a, r.b) >= ANTI_PALINDROME_SHARE ? 'anti-palindrome'
-          : symmetric ? 'symmetric-palindrome' : 'asymmetric-palindrome';
-        break;
+      case Fam.Palindrome: label = symmetric ? 'symmetric-palindrome' : 'asymmetric-palindrome'; break;
       default: label = antiPhase ? 'anti-phase-cycle' : symmetric ? 'symmetric-cycle' : 'asymmetric-cycle';
     }
     // A mirrored half period without a full one in view (a clip under one cycle long).
@@ -162,6 +171,37 @@ export function familyMotifs(f: FamilyInput): Span[] {
     out.push(period === undefined ? { label, a: r.a, b: r.b } : { label, a: r.a, b: r.b, period });
   }
   return out;
+}
+
+/**
+ * A cycle whose phrase starts or ends in a dwell (a karate stance before the first move, after
+ * the last) covers that dwell too: the still state is one of the cycle's, the path repeats from
+ * it. Parallel ridges inside a flat block of similar poses are fragments (the row minima
+ * wander), so the ridge coverage alone stops short of the block's ends.
+ */
+function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
+  const { D, n } = f.m;
+  // The dwell ends (or starts) at most one move away from the run: half a second.
+  const reach = Math.round(f.gap * 2.5);
+  for (const r of runs(code, f.gap)) {
+    if (r.code !== Fam.Cycle) continue;
+    // Does the cycle come back to the still state (its middle frame t) outside the dwell?
+    const step = Math.max(1, Math.floor((r.b - r.a) / 400));
+    const recurs = (t: number, a: number, b: number) => {
+      for (let u = r.a; u <= r.b; u += step) if ((u < a || u > b) && D[t * n + u]! <= f.sameState) return true;
+      return false;
+    };
+    let lo = r.a;
+    let hi = r.b;
+    // Dwells one after another (a stance read as several still spans) extend the run in turn.
+    for (const [a, b] of f.still) {
+      if (b >= hi && a <= hi + reach && a > lo && recurs((a + b) >> 1, a, b)) hi = b;
+    }
+    for (const [a, b] of [...f.still].reverse()) {
+      if (a <= lo && b >= lo - reach && b < hi && recurs((a + b) >> 1, a, b)) lo = a;
+    }
+    for (let i = lo; i <= hi; i++) if (code[i] === Fam.None) code[i] = Fam.Cycle;
+  }
 }
 
 /** median_i M(i, i+k) over rows i in [a, b − k], at most ~200 rows. */

@@ -57,6 +57,8 @@ export interface GraphInput {
 const RANK: Record<VisitKind, number> = { still: 5, turn: 4, anchor: 3, start: 2, return: 1, end: 0 };
 
 const PATH_SAMPLES = 20;
+/** A state's drift is followed from its last few visits. */
+const RECENT_VISITS = 3;
 /**
  * A mirror relation (A, A*): D* within the proximity θ½ and below D (the state looks more
  * like the other's mirror than like the other: cyan, not white), or D* within twice that
@@ -94,21 +96,29 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   visits = visits.filter((v) => !((v.kind === 'start' || v.kind === 'end') && inCycle(v.t)));
   visits = dedupe(visits.concat(extra.filter((v) => inStill[v.t]! < 0)), g.mergeFrames);
 
-  // 3. Cluster visits into states by D (complete linkage, in time order).
+  // 3. Cluster visits into states by D, in time order. A real subject's returns drift (the
+  // knee comes up a little higher each time): a visit joins the state of its nearest recent
+  // visit within the tolerance, and stays within twice the tolerance (in angle) of all the
+  // state's visits, so that drift is followed but two states never chain into one.
+  // Drift is followed only between turning points on the same side of the symmetry axis (the
+  // returns of a repeated reversal; a symmetric pass and the stance it leaves from are
+  // different states however close).
+  const symAt = (t: number) => Dstar[t * n + t]! <= g.symDist;
   const clusters: number[][] = [];
   for (let k = 0; k < visits.length; k++) {
     const v = visits[k]!;
     let best = -1;
     let bestD = Infinity;
     for (let c = 0; c < clusters.length; c++) {
+      const ks = clusters[c]!;
       let worst = 0;
-      let sum = 0;
-      for (const u of clusters[c]!) {
-        const d = D[v.t * n + visits[u]!.t]!;
-        if (d > worst) worst = d;
-        sum += d;
-      }
-      if (worst <= g.clusterDist && sum / clusters[c]!.length < bestD) { bestD = sum / clusters[c]!.length; best = c; }
+      for (const u of ks) worst = Math.max(worst, D[v.t * n + visits[u]!.t]!);
+      let near = Infinity;
+      for (const u of ks.slice(-RECENT_VISITS)) near = Math.min(near, D[v.t * n + visits[u]!.t]!);
+      const drift = v.kind === 'turn' && ks.every((u) => visits[u]!.kind === 'turn')
+        && symAt(visits[ks[0]!]!.t) === symAt(v.t) && worst <= 4 * g.clusterDist;
+      const joins = worst <= g.clusterDist || (drift && near <= g.clusterDist);
+      if (joins && near < bestD) { bestD = near; best = c; }
     }
     if (best < 0) { best = clusters.length; clusters.push([]); }
     clusters[best]!.push(k);

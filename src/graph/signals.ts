@@ -82,6 +82,7 @@ export interface TurningOptions {
 
 /** d ∝ θ² for small angles: twice the angle is four times the distance. */
 const PASS_DEPTH = 4;
+const PASS_MIN_DEPTH = 2;
 
 /**
  * Turning points: frames t where the path comes back along the way it went
@@ -144,6 +145,9 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
       // anti-diagonal (walking in place: the mirror comes back half a period on), not a
       // reversal through the pass.
       const floorHolds = floor === 0 || M[lo * n + hi]! >= 0.25 * floor;
+      // A pass counts only where the path goes clearly further from it than the pass is from
+      // symmetric (√2 in angle); a small motion that is never symmetric stays within that.
+      if (left < PASS_MIN_DEPTH * floor) continue;
       if (a > valley * left || !ownColour || !floorHolds) {
         if (count === 0) {
           // The line must start near the identity lobe (within twice its reach).
