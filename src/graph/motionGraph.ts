@@ -19,6 +19,8 @@ interface Visit {
   b: number;
   kind: VisitKind;
   node: number;
+  /** A mirrored turning point: the path passes through symmetry here (anti-palindrome). */
+  pass?: boolean;
 }
 
 export interface CycleAnchor {
@@ -60,6 +62,12 @@ const PATH_SAMPLES = 20;
 /** A state's drift is followed from its last few visits. */
 const RECENT_VISITS = 3;
 /**
+ * A repeated turn comes back within 1.5 × the cluster tolerance (in angle; 2.25 in distance)
+ * of its last visits: on the real exercise trials the returns of one turn sit 3–11° from the
+ * last, different turns ≥ 20° apart (docs/motion-graphs.md, "Real subjects").
+ */
+const DRIFT = 2.25;
+/**
  * A mirror relation (A, A*): D* within the proximity θ½ and below D (the state looks more
  * like the other's mirror than like the other: cyan, not white), or D* within twice that
  * (θ½·√2) and under half of D (clearly cyan though faint, as in a slow, lopsided walk).
@@ -80,7 +88,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   const inStill = new Int32Array(n).fill(-1);
   g.still.forEach(([a, b], k) => { for (let i = a; i <= b; i++) inStill[i] = k; });
   for (const [a, b] of g.still) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
-  for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1 });
+  for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1, pass: p.mirrored });
   if (inStill[0]! < 0) visits.push({ t: 0, a: 0, b: 0, kind: 'start', node: -1 });
   if (inStill[n - 1]! < 0) visits.push({ t: n - 1, a: n - 1, b: n - 1, kind: 'end', node: -1 });
   for (const c of g.anchors) if (inStill[c.t]! < 0) visits.push({ t: c.t, a: c.t, b: c.t, kind: 'anchor', node: -1 });
@@ -103,7 +111,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   // Drift is followed only between turning points on the same side of the symmetry axis (the
   // returns of a repeated reversal; a symmetric pass and the stance it leaves from are
   // different states however close).
-  const symAt = (t: number) => Dstar[t * n + t]! <= g.symDist;
+  const symAt = (v: Visit) => v.pass === true || Dstar[v.t * n + v.t]! <= g.symDist;
   const clusters: number[][] = [];
   for (let k = 0; k < visits.length; k++) {
     const v = visits[k]!;
@@ -116,8 +124,8 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       let near = Infinity;
       for (const u of ks.slice(-RECENT_VISITS)) near = Math.min(near, D[v.t * n + visits[u]!.t]!);
       const drift = v.kind === 'turn' && ks.every((u) => visits[u]!.kind === 'turn')
-        && symAt(visits[ks[0]!]!.t) === symAt(v.t) && worst <= 4 * g.clusterDist;
-      const joins = worst <= g.clusterDist || (drift && near <= g.clusterDist);
+        && symAt(visits[ks[0]!]!) === symAt(v) && worst <= 4 * g.clusterDist;
+      const joins = worst <= g.clusterDist || (drift && near <= DRIFT * g.clusterDist);
       if (joins && near < bestD) { bestD = near; best = c; }
     }
     if (best < 0) { best = clusters.length; clusters.push([]); }
@@ -164,9 +172,12 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   for (const v of visits) v.node = nodeOfCluster[v.node]!;
   visits = visits.filter((v) => v.node >= 0);
   const medoid = members.map((vs) => medoidOf(D, n, vs.map((v) => v.t)));
+  // A state is symmetric when its poses are, or when the path passes through symmetry there
+  // (mostly mirrored turning points: the thesis's X̄ of an anti-palindrome, 3.4.8).
   const symmetric = medoid.map((t, k) => {
     const vals = members[k]!.map((v) => Dstar[v.t * n + v.t]!).sort((a, b) => a - b);
-    return vals[vals.length >> 1]! <= g.symDist || Dstar[t * n + t]! <= g.symDist;
+    const passes = members[k]!.filter((v) => v.pass).length;
+    return vals[vals.length >> 1]! <= g.symDist || Dstar[t * n + t]! <= g.symDist || passes >= 0.5 * members[k]!.length;
   });
   const N = members.length;
   const mirror = new Int32Array(N).fill(-1);

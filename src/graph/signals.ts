@@ -185,13 +185,17 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
     scoreR[t] = cr;
     reachR[t] = er;
     const self = Dstar[row + t]!;
-    // The mirrored reversal's centre is a pass through symmetry: a symmetric pose, at a local
-    // minimum of D*_tt.
-    if (self <= o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
+    // The mirrored reversal's centre is a pass through symmetry, a local minimum of D*_tt: a
+    // symmetric pose, or one that is symmetric against the motion around it — the path goes
+    // twice as far from it (in angle) as it is from its mirror (a deep pass; a real subject
+    // may turn through 20° of asymmetry between knee raises 60° off the axis).
+    if (self <= PASS_MIN_DEPTH * PASS_DEPTH * o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
       const [cm, em, deep] = retrace(Dstar, D, self, t, kmax);
-      scoreM[t] = cm;
-      reachM[t] = em;
-      deepM[t] = deep ? 1 : 0;
+      if (self <= o.symDist || deep) {
+        scoreM[t] = cm;
+        reachM[t] = em;
+        deepM[t] = deep ? 1 : 0;
+      }
     }
   }
   const out: TurningPoint[] = [];
