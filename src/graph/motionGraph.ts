@@ -223,6 +223,9 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   // 6. Edges: paths between the same two states that follow the same route, forwards or
   // backwards (reversible).
   interface Edge { from: number; to: number; spans: { p: PathSpan; backward: boolean }[]; reversible: boolean }
+  // Traversals of one route by a real subject differ as its returns to one state do (measured
+  // on the exercise trials: repeats 4–11°, reversals 5–11°, as mean D along the alignment).
+  const pathTol = DRIFT * g.clusterDist;
   const edges: Edge[] = [];
   for (const p of paths) {
     let best: Edge | null = null;
@@ -234,7 +237,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       const refFwd = ref.backward ? reverse(ref.p.samples) : ref.p.samples;
       if (e.from === p.from && e.to === p.to) {
         const d = pathDistance(D, n, refFwd, p.samples);
-        if (d <= g.clusterDist && d < bestD) { bestD = d; best = e; bestBackward = false; }
+        if (d <= pathTol && d < bestD) { bestD = d; best = e; bestBackward = false; }
       }
       if (e.from === p.to && e.to === p.from) {
         const d = pathDistance(D, n, refFwd, reverse(p.samples));
@@ -242,7 +245,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
         // better explanation wins.
         const mirrorable = mirrorNode(e.from) === p.from && mirrorNode(e.to) === p.to;
         const dm = mirrorable ? pathDistance(Dstar, n, refFwd, p.samples) : Infinity;
-        if ((turns[p.from]! || turns[p.to]!) && d <= g.clusterDist && d < bestD && d < dm) { bestD = d; best = e; bestBackward = true; }
+        if ((turns[p.from]! || turns[p.to]!) && d <= pathTol && d < bestD && d < dm) { bestD = d; best = e; bestBackward = true; }
       }
     }
     if (best) {

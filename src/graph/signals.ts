@@ -81,7 +81,7 @@ export interface TurningOptions {
 }
 
 /** d ∝ θ² for small angles: twice the angle is four times the distance. */
-const PASS_DEPTH = 4;
+const PASS_DEPTH = 3;
 const PASS_MIN_DEPTH = 2;
 
 /**
