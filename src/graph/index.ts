@@ -127,6 +127,10 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge, still, sameState: clusterDist });
   const plain = plainMotifs({ n, ridges, turning, still, symmetric, minRun: minRidge, gap: sec(0.1), reversalContrast: RIDGE_REVERSAL_CONTRAST });
 
+  // A shallow pass through symmetry is a state of the graph only where it is part of an
+  // anti-palindrome (between reversals at A and A*).
+  const anti = family.filter((s) => s.label === 'anti-palindrome');
+  const keyTurns = turning.filter((p) => p.deep || anti.some((s) => p.t >= s.a && p.t <= s.b));
   // Cycles with nothing that dwells or turns get an anchor at their start.
   // Adjacent cyclic runs are one cycle seen with changing evidence: one anchor for them all,
   // typed by the longest of them.
@@ -136,8 +140,10 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
     if (group.length === 0) return;
     const main = group.reduce((x, y) => (y.b - y.a > x.b - x.a ? y : x));
     const period = main.period ?? group.find((x) => x.period)?.period;
-    if (period) {
-      const region: Span = { ...main, a: group[0]!.a, b: group[group.length - 1]!.b, period };
+    const region: Span = { ...main, a: group[0]!.a, b: group[group.length - 1]!.b, period };
+    // A cycle that turns back at its states has them already (the turning points).
+    const turns = keyTurns.filter((p) => p.t >= region.a && p.t <= region.b).length;
+    if (period && turns < 2) {
       anchors.push({ t: anchorPhase(m, region), a: region.a, b: region.b, period, antiPhase: main.label === 'anti-phase-cycle' });
     }
     group = [];
@@ -151,10 +157,6 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   const periodic = family
     .filter((s) => s.period !== undefined && (s.label.endsWith('cycle') || turning.filter((p) => p.t >= s.a && p.t <= s.b).length >= 2))
     .map((s) => ({ a: s.a, b: s.b, period: s.period! }));
-  // A shallow pass through symmetry is a state of the graph only where it is part of an
-  // anti-palindrome (between reversals at A and A*).
-  const anti = family.filter((s) => s.label === 'anti-palindrome');
-  const keyTurns = turning.filter((p) => p.deep || anti.some((s) => p.t >= s.a && p.t <= s.b));
   const graph = buildMotionGraph({
     m, still, turning: keyTurns, anchors, periodic, symDist, clusterDist, proximity: tau, valley: VALLEY, leaveMin,
     mergeFrames: sec(0.1), symmetric, frameOf,

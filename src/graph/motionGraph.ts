@@ -87,7 +87,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   let visits: Visit[] = [];
   const inStill = new Int32Array(n).fill(-1);
   g.still.forEach(([a, b], k) => { for (let i = a; i <= b; i++) inStill[i] = k; });
-  for (const [a, b] of g.still) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
+  for (const [a, b] of heldDwells(m, g.still, g.mergeFrames, g.clusterDist)) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
   for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1, pass: p.mirrored });
   if (inStill[0]! < 0) visits.push({ t: 0, a: 0, b: 0, kind: 'start', node: -1 });
   if (inStill[n - 1]! < 0) visits.push({ t: n - 1, a: n - 1, b: n - 1, kind: 'end', node: -1 });
@@ -103,15 +103,16 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   const inCycle = (t: number) => g.periodic.some((c) => t >= c.a - c.period && t <= c.b + c.period);
   visits = visits.filter((v) => !((v.kind === 'start' || v.kind === 'end') && inCycle(v.t)));
   visits = dedupe(visits.concat(extra.filter((v) => inStill[v.t]! < 0)), g.mergeFrames);
+  visits = oneDwell(m, visits, DRIFT * g.clusterDist, g.clusterDist);
 
+  if (process.env.PP_DEBUG) console.error("VISITS", visits.map((v) => `${g.frameOf(v.t)}:${v.kind}${v.pass ? "*" : ""}`).join(" "));
   // 3. Cluster visits into states by D, in time order. A real subject's returns drift (the
   // knee comes up a little higher each time): a visit joins the state of its nearest recent
   // visit within the tolerance, and stays within twice the tolerance (in angle) of all the
   // state's visits, so that drift is followed but two states never chain into one.
-  // Drift is followed only between turning points on the same side of the symmetry axis (the
-  // returns of a repeated reversal; a symmetric pass and the stance it leaves from are
-  // different states however close).
-  const symAt = (v: Visit) => v.pass === true || Dstar[v.t * n + v.t]! <= g.symDist;
+  // Drift is followed only between visits of one kind on the same side of the symmetry axis
+  // (the returns of a repeated turn or stance; a symmetric pass, or landing, and the stance it
+  // leaves from or settles into are different states however close).
   const clusters: number[][] = [];
   for (let k = 0; k < visits.length; k++) {
     const v = visits[k]!;
@@ -122,9 +123,15 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       let worst = 0;
       for (const u of ks) worst = Math.max(worst, D[v.t * n + visits[u]!.t]!);
       let near = Infinity;
-      for (const u of ks.slice(-RECENT_VISITS)) near = Math.min(near, D[v.t * n + visits[u]!.t]!);
-      const drift = v.kind === 'turn' && ks.every((u) => visits[u]!.kind === 'turn')
-        && symAt(visits[ks[0]!]!) === symAt(v) && worst <= 4 * g.clusterDist;
+      let nearest = ks[ks.length - 1]!;
+      for (const u of ks.slice(-RECENT_VISITS)) {
+        const d = D[v.t * n + visits[u]!.t]!;
+        if (d < near) { near = d; nearest = u; }
+      }
+      const w = visits[nearest]!;
+      const first = visits[ks[0]!]!;
+      const alike = v.pass || w.pass ? v.pass === w.pass : sameSide(m, v.t, w.t, g.clusterDist) && sameSide(m, v.t, first.t, g.clusterDist);
+      const drift = (v.kind === 'turn' || v.kind === 'still') && ks.every((u) => visits[u]!.kind === v.kind) && alike && worst <= 4 * g.clusterDist;
       const joins = worst <= g.clusterDist || (drift && near <= DRIFT * g.clusterDist);
       if (joins && near < bestD) { bestD = near; best = c; }
     }
@@ -457,6 +464,52 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
       P = 0.5 * P + 0.5 * observed;
       t = best;
     }
+  }
+  return out;
+}
+
+/**
+ * Two poses as far from the symmetry axis (their D*_tt as angles within `tol` as an angle):
+ * a symmetric landing and the stance it settles into are different states however close.
+ */
+function sameSide(m: Matrices, u: number, v: number, tol: number): boolean {
+  const ang = (d: number) => 2 * Math.acos(Math.min(1, Math.max(-1, 1 - d)));
+  return Math.abs(ang(m.Dstar[u * m.n + u]!) - ang(m.Dstar[v * m.n + v]!)) <= ang(tol);
+}
+
+/**
+ * A turn into a held pose (a twist that turns at its end and then holds there): consecutive
+ * visits between which the path never leaves the first one's state are one visit, the richer
+ * kind, its dwell the union.
+ */
+function oneDwell(m: Matrices, visits: Visit[], tol: number, sideTol: number): Visit[] {
+  const { D, n } = m;
+  const out: Visit[] = [];
+  for (const v of visits) {
+    const u = out[out.length - 1];
+    if (u && (u.kind === 'still' || v.kind === 'still') && !u.pass && !v.pass && sameSide(m, u.t, v.t, sideTol)
+      && D[u.t * n + v.t]! <= tol && !departs(D, n, u, v, tol)) {
+      const keep = RANK[v.kind] > RANK[u.kind] ? v : u;
+      out[out.length - 1] = { ...keep, a: Math.min(u.a, v.a), b: Math.max(u.b, v.b) };
+      continue;
+    }
+    out.push(v);
+  }
+  return out;
+}
+
+/**
+ * One held pose read as several still spans in a row (a stance that sways, a twist held at
+ * its end): spans that touch and stay within the drift tolerance are one dwell.
+ */
+function heldDwells(m: Matrices, still: [number, number][], gap: number, tol: number): [number, number][] {
+  const out: [number, number][] = [];
+  for (const [a, b] of still) {
+    const last = out[out.length - 1];
+    const u = last ? (last[0] + last[1]) >> 1 : -1;
+    const v = (a + b) >> 1;
+    if (last && a - last[1] <= gap + 1 && m.D[u * m.n + v]! <= tol && sameSide(m, u, v, tol)) last[1] = b;
+    else out.push([a, b]);
   }
   return out;
 }
