@@ -112,6 +112,7 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
    * pass's own asymmetry, for D*); `red` (mirrored reversals): steps where Z is light too are
    * not counted (they are white, an ordinary reversal's).
    */
+  const vetoFloor = 0.25 * o.symDist;
   const retraceFrom = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number, half: number): [number, number, boolean] => {
     const row = t * n;
     let count = 0;
@@ -129,6 +130,12 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
       if (lo < 0 || hi >= n) break;
       const a = M[lo * n + hi]! - floor;
       if (a > tau) break;
+      // The floor holds along a mirrored line: pairs about the pass are no better mirrors than
+      // the pass itself. A far better one (D* well under D*_tt) is the anti-phase relation
+      // crossing the anti-diagonal (walking, in place or not: the mirror comes back half a
+      // period on), and the pass is no centre of reversal.
+      // (A pass within half θ_s of symmetric is symmetric enough for both relations to hold.)
+      if (floor > vetoFloor && M[lo * n + hi]! < 0.25 * floor) return [0, 0, false];
       const left = Math.max(D[row + lo]!, D[row + hi]!);
       if (left < leaveMin) continue;
       if (kLeave === 0) kLeave = k;
@@ -140,15 +147,7 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
       // Conversely an ordinary reversal's step is red (or white): where the mirror explains the
       // pair better it is the anti-phase relation crossing the anti-diagonal, cyan.
       const ownColour = red ? a <= 0.5 * red[lo * n + hi]! : a <= 2 * Dstar[lo * n + hi]!;
-      // The floor holds along a mirrored line: pairs about the pass are no better mirrors than
-      // the pass itself. Far better ones (D* ≪ D*_tt) are the anti-phase relation crossing the
-      // anti-diagonal (walking in place: the mirror comes back half a period on), not a
-      // reversal through the pass.
-      const floorHolds = floor === 0 || M[lo * n + hi]! >= 0.25 * floor;
-      // A pass counts only where the path goes clearly further from it than the pass is from
-      // symmetric (√2 in angle); a small motion that is never symmetric stays within that.
-      if (left < PASS_MIN_DEPTH * floor) continue;
-      if (a > valley * left || !ownColour || !floorHolds) {
+      if (a > valley * left || !ownColour) {
         if (count === 0) {
           // The line must start near the identity lobe (within twice its reach).
           if (++gap > 2 * kLeave) break;
