@@ -129,9 +129,11 @@ export function familyMotifs(f: FamilyInput): Span[] {
   const code = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
-    if (deep[i]! >= 1 || rev[i]! + mrev[i]! >= 2) c = Fam.Palindrome;
+    // A shallow pass alone is no reversal: a walker passes as near symmetric (its hips swing
+    // as sines, nearly time-symmetric); it is one between turns at A and A*.
+    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) c = Fam.Palindrome;
     else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
-    else if (rev[i]! + mrev[i]! >= 1) c = Fam.Palindrome;
+    else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
   }
   extendOverDwells(f, code);

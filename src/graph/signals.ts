@@ -80,9 +80,14 @@ export interface TurningOptions {
   maxMisses: number;
 }
 
-/** d ∝ θ² for small angles: twice the angle is four times the distance. */
-const PASS_DEPTH = 3;
-const PASS_MIN_DEPTH = 2;
+/**
+ * A deep pass: across it, A and A* are 2.5 times (in angle; d ∝ θ², so 6.25 in distance)
+ * further apart than the pass is from symmetric. Measured on the real trials: a walker's
+ * mildest phase 1.7–2.1 times, the exercises' passes (twist, jog, knee raise) 2.9–3.5 times.
+ */
+const PASS_DEPTH = 6.25;
+/** A pass may be up to twice θ_s (in angle) from symmetric when it is deep. */
+const PASS_OFF_AXIS = 4;
 
 /**
  * Turning points: frames t where the path comes back along the way it went
@@ -123,6 +128,9 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
     let gap = 0;
     let kLeave = 0;
     let deep = false;
+    let peak = 0;
+    let seenMin = Infinity;
+    let minToPeak = Infinity;
     for (let k = 1; k <= kmax; k++) {
       // Pairs (t − k + half, t + k): centred on t, or on t + ½ when half = 1.
       const lo = t - k + half;
@@ -130,13 +138,15 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
       if (lo < 0 || hi >= n) break;
       const a = M[lo * n + hi]! - floor;
       if (a > tau) break;
-      // The floor holds along a mirrored line: pairs about the pass are no better mirrors than
-      // the pass itself. A far better one (D* well under D*_tt) is the anti-phase relation
-      // crossing the anti-diagonal (walking, in place or not: the mirror comes back half a
-      // period on), and the pass is no centre of reversal.
-      // (A pass within half θ_s of symmetric is symmetric enough for both relations to hold.)
-      if (floor > vetoFloor && M[lo * n + hi]! < 0.25 * floor) return [0, 0, false];
       const left = Math.max(D[row + lo]!, D[row + hi]!);
+      // The floor holds along a mirrored line: on the way out to the turning states, pairs
+      // about the pass are no better mirrors than the pass itself. A much better one (D* under
+      // half D*_tt) is the anti-phase relation crossing the anti-diagonal (walking, in place or
+      // not: the mirror comes back half a period on), and the pass is no centre of reversal.
+      if (floor > 0) {
+        seenMin = Math.min(seenMin, M[lo * n + hi]!);
+        if (left >= peak) { peak = left; minToPeak = seenMin; }
+      }
       if (left < leaveMin) continue;
       if (kLeave === 0) kLeave = k;
       // Where Z is light too the step is white (an ordinary reversal's, or a symmetric path's):
@@ -157,11 +167,17 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
       misses = 0;
       count++;
       last = k;
-      if (left >= PASS_DEPTH * floor) deep = true;
+      // Deep: the two sides of the pass differ by more than twice (in angle) the pass's own
+      // asymmetry — A and A*, far apart, mirror each other through a nearly symmetric X̄.
+      if (red && red[lo * n + hi]! >= PASS_DEPTH * floor) deep = true;
     }
     // The line must be longer than the gap between it and the identity lobe: a few retracing
     // steps far out are the anti-diagonal crossing a parallel ridge (a path repeated), not a
     // reversal.
+    // A shallow pass (a walker's mildest phase) is vetoed by a mirror under half its floor on the
+    // way out, a deep one only by a mirror under a quarter of it anywhere (walking in place).
+    // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
+    if (floor > vetoFloor && (seenMin < 0.25 * floor || (!deep && minToPeak < 0.5 * floor))) return [0, 0, false];
     return count > 2 * gap ? [count, last, deep] : [0, 0, false];
   };
   // A reversal between two rows (the plot read at a lower rate than it was recorded) is
@@ -185,10 +201,9 @@ export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
     reachR[t] = er;
     const self = Dstar[row + t]!;
     // The mirrored reversal's centre is a pass through symmetry, a local minimum of D*_tt: a
-    // symmetric pose, or one that is symmetric against the motion around it — the path goes
-    // twice as far from it (in angle) as it is from its mirror (a deep pass; a real subject
-    // may turn through 20° of asymmetry between knee raises 60° off the axis).
-    if (self <= PASS_MIN_DEPTH * PASS_DEPTH * o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
+    // symmetric pose, or one that is symmetric against the motion around it (a deep pass; a
+    // real subject may turn through 20° of asymmetry between knee raises 60° off the axis).
+    if (self <= PASS_OFF_AXIS * o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
       const [cm, em, deep] = retrace(Dstar, D, self, t, kmax);
       if (self <= o.symDist || deep) {
         scoreM[t] = cm;
