@@ -178,7 +178,7 @@ export function familyMotifs(f: FamilyInput): Span[] {
 /**
  * A cycle whose phrase starts or ends in a dwell (a karate stance before the first move, after
  * the last) covers that dwell too: the still state is one of the cycle's, the path repeats from
- * it. Parallel ridges inside a flat block of similar poses are fragments (the row minima
+ * it; so does a run of reversals that sets out from its standing state (toe touches).  Parallel ridges inside a flat block of similar poses are fragments (the row minima
  * wander), so the ridge coverage alone stops short of the block's ends.
  */
 function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
@@ -186,7 +186,7 @@ function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
   // The dwell ends (or starts) at most one move away from the run: half a second.
   const reach = Math.round(f.gap * 2.5);
   for (const r of runs(code, f.gap)) {
-    if (r.code !== Fam.Cycle) continue;
+    if (r.code !== Fam.Cycle && r.code !== Fam.Palindrome) continue;
     // Does the cycle come back to the still state (its middle frame t) outside the dwell?
     const step = Math.max(1, Math.floor((r.b - r.a) / 400));
     const recurs = (t: number, a: number, b: number) => {
@@ -202,7 +202,7 @@ function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
     for (const [a, b] of [...f.still].reverse()) {
       if (a <= lo && b >= lo - reach && b < hi && recurs((a + b) >> 1, a, b)) lo = a;
     }
-    for (let i = lo; i <= hi; i++) if (code[i] === Fam.None) code[i] = Fam.Cycle;
+    for (let i = lo; i <= hi; i++) if (code[i] === Fam.None) code[i] = r.code;
   }
 }
 
