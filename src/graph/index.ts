@@ -11,6 +11,7 @@ import { stillnessSpans, symmetricFrames, turningPoints, type Matrices } from '.
 import { findRidges } from './ridges';
 import { familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
 import { buildMotionGraph, type CycleAnchor } from './motionGraph';
+import { agreeWithGraph } from './agreement';
 import type { Classification, Motif, MotifLabel, MotionAnalysis, MotionGraph, Ridge } from './types';
 
 export { DEFAULT_THRESHOLDS, angleToDistance, distanceToAngle, resolveThresholds, type GraphThresholds } from './thresholds';
@@ -163,8 +164,10 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   });
   if (input.rootXZ && input.heading) addMoves(graph, input, offset);
   const graphSpans = graphMotifs(graph, offset, step);
+  // The labels say what the graph says: a path run both ways is a palindrome's.
+  const agreed = agreeWithGraph(family, graph, n, (f) => Math.round((f - offset) / step), minRidge);
 
-  const spans = [...family, ...plain, ...graphSpans].sort((a, b) => a.a - b.a || a.b - b.b || a.label.localeCompare(b.label));
+  const spans = [...agreed, ...plain, ...graphSpans].sort((a, b) => a.a - b.a || a.b - b.b || a.label.localeCompare(b.label));
   const motifs: Motif[] = spans.map((s) => {
     const mo: Motif = { label: s.label, from: frameOf(s.a), to: frameOf(s.b) };
     if (s.period !== undefined && (PERIODIC.has(s.label) || s.label === 'path-repetition')) mo.period_s = round3(s.period / fps);
