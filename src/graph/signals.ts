@@ -57,10 +57,12 @@ export interface TurningPoint {
   /** Number of anti-diagonal steps that retrace beyond the identity lobe. */
   score: number;
   /**
-   * For a mirrored reversal: the path went at least twice as far (in angle) from the pass as
-   * the pass is from symmetric — a clear white patch on the axis. Always true for ordinary ones.
+   * For a mirrored reversal: A and A* across the pass are far apart against the pass's own
+   * asymmetry (PASS_DEPTH) — a clear white patch on the axis. Always true for ordinary ones.
    */
   deep: boolean;
+  /** Mean of M(t−k, t+k) (D, or D* for a mirrored one) over the retracing steps. */
+  error: number;
 }
 
 export interface TurningOptions {
@@ -88,146 +90,143 @@ export interface TurningOptions {
 const PASS_DEPTH = 6.25;
 /** A pass may be up to twice θ_s (in angle) from symmetric when it is deep. */
 const PASS_OFF_AXIS = 4;
+/**
+ * The floor holds along a mirrored line: pairs about the pass are no better mirrors than the
+ * pass itself. One under half D*_tt on the way out to the turning states (under a quarter
+ * anywhere, for a deep pass) is the anti-phase relation crossing the anti-diagonal — walking,
+ * in place or not, where the mirror comes back half a period on — not a reversal through the
+ * pass. Measured: walking 0.32–0.42 of D*_tt, the exercises' passes 0.47 and more.
+ */
+const FLOOR_VETO = 0.5;
+const DEEP_FLOOR_VETO = 0.25;
+
+interface Retrace {
+  /** Retracing steps, the last one, and the mean of M over them. */
+  count: number;
+  last: number;
+  error: number;
+  deep: boolean;
+}
+
+const NO_RETRACE: Retrace = { count: 0, last: 0, error: 0, deep: false };
+
+/**
+ * Walks the anti-diagonal of M from t (pairs (t − k + half, t + k): centred on t, or on t + ½
+ * when half = 1). A step retraces when M(pair) − floor ≤ valley · (how far the path has left
+ * Ψ_t), once it has left by leaveMin. Retracing must run on from the identity lobe: a real turn
+ * is rounded (a hop, a loop of the hands), so the line may start a little away from the axis
+ * (a gap of at most twice the lobe's reach, and a line more than twice as long as the gap: a
+ * few retracing steps far out are the anti-diagonal crossing a parallel ridge, a path repeated
+ * and not reversed); once started, more than maxMisses failing steps in a row end it.
+ *
+ * `red` (mirrored reversals): where Z is light too the step is white — an ordinary reversal's,
+ * or a symmetric path's — and not counted; a counted step must be clearly cyan (the mirror at
+ * least twice as close as the pair itself). Conversely an ordinary step where the mirror
+ * explains the pair twice better is the anti-phase relation crossing the anti-diagonal.
+ */
+function retraceFrom(
+  m: Matrices, M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number, half: number,
+  o: TurningOptions,
+): Retrace {
+  const { D, Dstar, n } = m;
+  const row = t * n;
+  let count = 0;
+  let last = 0;
+  let misses = 0;
+  let gap = 0;
+  let kLeave = 0;
+  let deep = false;
+  let sum = 0;
+  let peak = 0;
+  let seenMin = Infinity;
+  let minToPeak = Infinity;
+  for (let k = 1; k <= kmax; k++) {
+    const lo = t - k + half;
+    const hi = t + k;
+    if (lo < 0 || hi >= n) break;
+    const raw = M[lo * n + hi]!;
+    const a = raw - floor;
+    if (a > o.tau) break;
+    const left = Math.max(D[row + lo]!, D[row + hi]!);
+    if (floor > 0) {
+      seenMin = Math.min(seenMin, raw);
+      if (left >= peak) { peak = left; minToPeak = seenMin; }
+    }
+    if (left < o.leaveMin) continue;
+    if (kLeave === 0) kLeave = k;
+    if (red && red[lo * n + hi]! <= o.tau) continue;
+    const ownColour = red ? a <= 0.5 * red[lo * n + hi]! : a <= 2 * Dstar[lo * n + hi]!;
+    if (a > o.valley * left || !ownColour) {
+      if (count === 0) {
+        if (++gap > 2 * kLeave) break;
+      } else if (++misses > o.maxMisses) break;
+      continue;
+    }
+    misses = 0;
+    count++;
+    last = k;
+    sum += raw;
+    if (red && red[lo * n + hi]! >= PASS_DEPTH * floor) deep = true;
+  }
+  // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
+  if (floor > 0.25 * o.symDist && (seenMin < DEEP_FLOOR_VETO * floor || (!deep && minToPeak < FLOOR_VETO * floor))) return NO_RETRACE;
+  if (count <= 2 * gap) return NO_RETRACE;
+  return { count, last, error: sum / count, deep };
+}
 
 /**
  * Turning points: frames t where the path comes back along the way it went
  * (Ψ(t−k) ≈ Ψ(t+k), a line perpendicular to the identity axis in Z) or along the mirror of
- * it (Ψ(t−k) ≈ W Ψ(t+k), perpendicular in Z*, through a symmetric pose at t).
- *
- * Along the anti-diagonal k = 1, 2, … while M(t−k, t+k) ≤ tau, a step counts as retracing
- * when the two states compared agree much better with each other than with Ψ_t
- * (M(t−k, t+k) ≤ valley · max(D(t−k, t), D(t, t+k))) and the path has left Ψ_t by at least
- * leaveMin. A reversal has at least minSteps such steps (stillness and plain motion have none).
+ * it (Ψ(t−k) ≈ W Ψ(t+k), perpendicular in Z*, through a symmetric pose at t). A reversal has
+ * at least minSteps retracing steps (stillness and plain motion have none), is the local
+ * maximum of that count, and is looked for from integer and half-integer centres (a reversal
+ * between two rows of a plot read at a lower rate than it was recorded).
  *
  * A real subject is never exactly symmetric: the pose it passes through keeps a small
  * asymmetry A₀ (D*_tt > 0), and since Ψa·WΨb = Sa·Sb − Aa·Ab, every pair mirrored about t
  * carries the same offset, D*(t−k, t+k) ≈ D*_tt + (what the mirror fails to retrace). The
- * mirrored test therefore measures the excess over D*_tt (docs/motion-graphs.md §"Real
- * subjects"). A mirrored reversal is cyan only: steps where Z retraces too belong to an
- * ordinary one.
+ * mirrored test therefore measures the excess over D*_tt (docs/motion-graphs.md, "Real
+ * subjects"). Its centre is a local minimum of D*_tt: a symmetric pose, or a deep pass up to
+ * twice θ_s (in angle) off the axis — a real subject may turn through 20° of asymmetry between
+ * knee raises 60° from it.
  */
 export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
   const { D, Dstar, n } = m;
-  const { tau, valley, leaveMin, minSteps, suppress } = o;
-  /**
-   * Walks the anti-diagonal of M from t: returns the number of retracing steps and the last
-   * one. Retracing must run on from the identity lobe: more than maxMisses steps in a row that
-   * have left Ψ_t without retracing end it (a later dip is where the anti-diagonal crosses a
-   * parallel ridge — the path repeated, not reversed). `floor` is subtracted from M (the
-   * pass's own asymmetry, for D*); `red` (mirrored reversals): steps where Z is light too are
-   * not counted (they are white, an ordinary reversal's).
-   */
-  const vetoFloor = 0.25 * o.symDist;
-  const retraceFrom = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number, half: number): [number, number, boolean] => {
-    const row = t * n;
-    let count = 0;
-    let last = 0;
-    let misses = 0;
-    // Steps that left Ψ_t before the line began: a real turn is rounded (a hop, a loop of the
-    // hands), so the retraced line may start a little away from the axis.
-    let gap = 0;
-    let kLeave = 0;
-    let deep = false;
-    let peak = 0;
-    let seenMin = Infinity;
-    let minToPeak = Infinity;
-    for (let k = 1; k <= kmax; k++) {
-      // Pairs (t − k + half, t + k): centred on t, or on t + ½ when half = 1.
-      const lo = t - k + half;
-      const hi = t + k;
-      if (lo < 0 || hi >= n) break;
-      const a = M[lo * n + hi]! - floor;
-      if (a > tau) break;
-      const left = Math.max(D[row + lo]!, D[row + hi]!);
-      // The floor holds along a mirrored line: on the way out to the turning states, pairs
-      // about the pass are no better mirrors than the pass itself. A much better one (D* under
-      // half D*_tt) is the anti-phase relation crossing the anti-diagonal (walking, in place or
-      // not: the mirror comes back half a period on), and the pass is no centre of reversal.
-      if (floor > 0) {
-        seenMin = Math.min(seenMin, M[lo * n + hi]!);
-        if (left >= peak) { peak = left; minToPeak = seenMin; }
-      }
-      if (left < leaveMin) continue;
-      if (kLeave === 0) kLeave = k;
-      // Where Z is light too the step is white (an ordinary reversal's, or a symmetric path's):
-      // a mirrored reversal is cyan.
-      if (red && red[lo * n + hi]! <= tau) continue;
-      // And the mirror must explain the pair far better than the pair explains itself (at
-      // least twice as close): in a symmetric motion Z and Z* differ only by noise.
-      // Conversely an ordinary reversal's step is red (or white): where the mirror explains the
-      // pair better it is the anti-phase relation crossing the anti-diagonal, cyan.
-      const ownColour = red ? a <= 0.5 * red[lo * n + hi]! : a <= 2 * Dstar[lo * n + hi]!;
-      if (a > valley * left || !ownColour) {
-        if (count === 0) {
-          // The line must start near the identity lobe (within twice its reach).
-          if (++gap > 2 * kLeave) break;
-        } else if (++misses > o.maxMisses) break;
-        continue;
-      }
-      misses = 0;
-      count++;
-      last = k;
-      // Deep: the two sides of the pass differ by more than twice (in angle) the pass's own
-      // asymmetry — A and A*, far apart, mirror each other through a nearly symmetric X̄.
-      if (red && red[lo * n + hi]! >= PASS_DEPTH * floor) deep = true;
-    }
-    // The line must be longer than the gap between it and the identity lobe: a few retracing
-    // steps far out are the anti-diagonal crossing a parallel ridge (a path repeated), not a
-    // reversal.
-    // A shallow pass (a walker's mildest phase) is vetoed by a mirror under half its floor on the
-    // way out, a deep one only by a mirror under a quarter of it anywhere (walking in place).
-    // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
-    if (floor > vetoFloor && (seenMin < 0.25 * floor || (!deep && minToPeak < 0.5 * floor))) return [0, 0, false];
-    return count > 2 * gap ? [count, last, deep] : [0, 0, false];
+  const best = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number): Retrace => {
+    const a = retraceFrom(m, M, red, floor, t, kmax, 0, o);
+    const b = retraceFrom(m, M, red, floor, t, kmax, 1, o);
+    return b.count > a.count ? b : a;
   };
-  // A reversal between two rows (the plot read at a lower rate than it was recorded) is
-  // found from the half-integer centre as well as from the integer one.
-  const retrace = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number): [number, number, boolean] => {
-    const a = retraceFrom(M, red, floor, t, kmax, 0);
-    const b = retraceFrom(M, red, floor, t, kmax, 1);
-    return b[0] > a[0] ? b : a;
-  };
-  const scoreR = new Float64Array(n);
-  const scoreM = new Float64Array(n);
-  const reachR = new Int32Array(n);
-  const reachM = new Int32Array(n);
-  const deepM = new Uint8Array(n);
+  const ordinary: Retrace[] = new Array(n).fill(NO_RETRACE);
+  const mirrored: Retrace[] = new Array(n).fill(NO_RETRACE);
   for (let t = 1; t < n - 1; t++) {
     const kmax = Math.min(t, n - 1 - t);
+    if (kmax < o.minSteps) continue;
+    ordinary[t] = best(D, null, 0, t, kmax);
     const row = t * n;
-    if (kmax < minSteps) continue;
-    const [cr, er] = retrace(D, null, 0, t, kmax);
-    scoreR[t] = cr;
-    reachR[t] = er;
     const self = Dstar[row + t]!;
-    // The mirrored reversal's centre is a pass through symmetry, a local minimum of D*_tt: a
-    // symmetric pose, or one that is symmetric against the motion around it (a deep pass; a
-    // real subject may turn through 20° of asymmetry between knee raises 60° off the axis).
     if (self <= PASS_OFF_AXIS * o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
-      const [cm, em, deep] = retrace(Dstar, D, self, t, kmax);
-      if (self <= o.symDist || deep) {
-        scoreM[t] = cm;
-        reachM[t] = em;
-        deepM[t] = deep ? 1 : 0;
-      }
+      const r = best(Dstar, D, self, t, kmax);
+      if (self <= o.symDist || r.deep) mirrored[t] = r;
     }
   }
   const out: TurningPoint[] = [];
-  const pick = (score: Float64Array, reach: Int32Array, mirrored: boolean) => {
-    // Local maxima of the score within ±radius (a reversal's neighbours retrace a little too).
+  const pick = (rs: Retrace[], isMirrored: boolean) => {
+    // Local maxima of the count within ±radius (a reversal's neighbours retrace a little too).
     for (let t = 1; t < n - 1; t++) {
-      const s = score[t]!;
-      if (s < minSteps) continue;
-      const radius = Math.max(2, Math.min(suppress, reach[t]! >> 1));
-      let best = true;
-      for (let u = Math.max(1, t - radius); u <= Math.min(n - 2, t + radius) && best; u++) {
-        if (score[u]! > s || (score[u]! === s && u < t)) best = false;
+      const r = rs[t]!;
+      if (r.count < o.minSteps) continue;
+      const radius = Math.max(2, Math.min(o.suppress, r.last >> 1));
+      let top = true;
+      for (let u = Math.max(1, t - radius); u <= Math.min(n - 2, t + radius) && top; u++) {
+        const c = rs[u]!.count;
+        if (c > r.count || (c === r.count && u < t)) top = false;
       }
-      if (best) out.push({ t, reach: reach[t]!, mirrored, score: s, deep: !mirrored || deepM[t] === 1 });
+      if (top) out.push({ t, reach: r.last, mirrored: isMirrored, score: r.count, deep: !isMirrored || r.deep, error: r.error });
     }
   };
-  pick(scoreR, reachR, false);
-  pick(scoreM, reachM, true);
+  pick(ordinary, false);
+  pick(mirrored, true);
   out.sort((a, b) => a.t - b.t);
   return out;
 }
