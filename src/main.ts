@@ -433,9 +433,10 @@ graphPanel.querySelector('.graph-exports')!.addEventListener('click', (ev) => {
   const stem = r.clip.name.replace(/\.[a-z0-9]+$/i, '').replace(/[^\w.-]+/g, '_');
   const graph = graphView.shownGraph() ?? r.analysis.graph;
   const save = (text: string, type: string, name: string) => downloadBlob(new Blob([text], { type }), name);
-  if (kind === 'graph-json') save(JSON.stringify(toNodeLink(graph), null, 2) + '\n', 'application/json', `${stem}_motion-graph.json`);
-  else if (kind === 'graph-dot') save(toDot(graph, stem), 'text/vnd.graphviz', `${stem}_motion-graph.dot`);
-  else if (kind === 'graph-graphml') save(toGraphML(graph), 'application/graphml+xml', `${stem}_motion-graph.graphml`);
+  const motifs = r.analysis.motifs;
+  if (kind === 'graph-json') save(JSON.stringify(toNodeLink(graph, motifs), null, 2) + '\n', 'application/json', `${stem}_motion-graph.json`);
+  else if (kind === 'graph-dot') save(toDot(graph, stem, motifs), 'text/vnd.graphviz', `${stem}_motion-graph.dot`);
+  else if (kind === 'graph-graphml') save(toGraphML(graph, motifs), 'application/graphml+xml', `${stem}_motion-graph.graphml`);
   else if (kind === 'graph-svg') save(graphView.toSVG(), 'image/svg+xml', `${stem}_motion-graph.svg`);
   else if (kind === 'motifs-csv') save(motifsToCsv(r.analysis.motifs), 'text/csv', `${stem}_motifs.csv`);
   else if (kind === 'motifs-json') {

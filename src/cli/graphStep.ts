@@ -1,5 +1,6 @@
 /**
- * Motion-graph part of the CLI report (issue 4): motifs, classification, graph, DOT, GraphML.
+ * Motion-graph part of the CLI report: motifs (each with its score), classification, graph,
+ * DOT and GraphML (both carrying the motifs).
  */
 import type { BodyState } from '../mocap/state';
 import { analyzeMotion, toDot, toGraphML, type GraphThresholds } from '../graph';
@@ -36,7 +37,7 @@ export async function analyzeClipGraph(input: GraphStepInput): Promise<{ json: R
   }, options);
   return {
     json: { motifs: a.motifs, classification: a.classification, graph: a.graph },
-    dot: toDot(a.graph),
-    graphml: toGraphML(a.graph),
+    dot: toDot(a.graph, 'motion_graph', a.motifs),
+    graphml: toGraphML(a.graph, a.motifs),
   };
 }

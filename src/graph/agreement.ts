@@ -29,17 +29,24 @@ export function edgeReading(graph: MotionGraph, edgeId: string): MotifLabel | nu
  * that the plot read as a cycle, or as nothing, take the edge's palindromic label. Rows the
  * plot already read as palindromic keep their label. `rowOf` maps a file frame to a row.
  */
-export function agreeWithGraph(family: Span[], graph: MotionGraph, n: number, rowOf: (frame: number) => number, minRun: number): Span[] {
+export function agreeWithGraph(
+  family: Span[], graph: MotionGraph, n: number, rowOf: (frame: number) => number, minRun: number, tau: number,
+): Span[] {
   const label: (MotifLabel | null)[] = new Array(n).fill(null);
-  for (const s of family) for (let i = Math.max(0, s.a); i <= Math.min(n - 1, s.b); i++) label[i] = s.label;
+  const evidence = new Float64Array(n).fill(tau);
+  for (const s of family) {
+    for (let i = Math.max(0, s.a); i <= Math.min(n - 1, s.b); i++) { label[i] = s.label; evidence[i] = s.evidence ?? tau; }
+  }
   let changed = false;
   for (const e of graph.edges) {
     const reading = edgeReading(graph, e.id);
     if (!reading) continue;
+    // The evidence is how closely the traversals retrace one route (the edge's score).
+    const d = -Math.log2(Math.max(1e-6, e.score)) * tau;
     for (const sp of e.spans) {
       for (let i = Math.max(0, rowOf(sp.from)); i <= Math.min(n - 1, rowOf(sp.to)); i++) {
         const l = label[i];
-        if (l === null || l.endsWith('cycle')) { label[i] = reading; changed = true; }
+        if (l === null || l.endsWith('cycle')) { label[i] = reading; evidence[i] = d; changed = true; }
       }
     }
   }
@@ -54,7 +61,11 @@ export function agreeWithGraph(family: Span[], graph: MotionGraph, n: number, ro
     while (b + 1 < n && label[b + 1] === l) b++;
     const periods = family.filter((s) => s.period !== undefined && s.a <= b && s.b >= i).map((s) => s.period!);
     const period = periods.length ? periods.sort((x, y) => x - y)[periods.length >> 1] : undefined;
-    out.push(period !== undefined && PERIODIC.has(l) ? { label: l, a: i, b, period } : { label: l, a: i, b });
+    let ev = 0;
+    for (let k = i; k <= b; k++) ev += evidence[k]!;
+    const span: Span = { label: l, a: i, b, evidence: ev / (b - i + 1) };
+    if (period !== undefined && PERIODIC.has(l)) span.period = period;
+    out.push(span);
     i = b + 1;
   }
   return out.filter((s) => s.b - s.a + 1 >= minRun);

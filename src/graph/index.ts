@@ -9,7 +9,7 @@
 import { angleToDistance, resolveThresholds, type GraphThresholds } from './thresholds';
 import { stillnessSpans, symmetricFrames, turningPoints, type Matrices } from './signals';
 import { findRidges } from './ridges';
-import { familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
+import { brightness, familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
 import { buildMotionGraph, type CycleAnchor } from './motionGraph';
 import { agreeWithGraph } from './agreement';
 import type { Classification, Motif, MotifLabel, MotionAnalysis, MotionGraph, Ridge } from './types';
@@ -126,7 +126,7 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   const ridges = findRidges(m, tau, VALLEY, leaveMin, minRidge);
 
   const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge, still, sameState: clusterDist });
-  const plain = plainMotifs({ n, ridges, turning, still, symmetric, minRun: minRidge, gap: sec(0.1), reversalContrast: RIDGE_REVERSAL_CONTRAST });
+  const plain = plainMotifs({ m, ridges, turning, still, symmetric, minRun: minRidge, gap: sec(0.1), reversalContrast: RIDGE_REVERSAL_CONTRAST });
 
   // A shallow pass through symmetry is a state of the graph only where it is part of an
   // anti-palindrome (between reversals at A and A*).
@@ -163,13 +163,13 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
     mergeFrames: sec(0.1), symmetric, frameOf,
   });
   if (input.rootXZ && input.heading) addMoves(graph, input, offset);
-  const graphSpans = graphMotifs(graph, offset, step);
+  const graphSpans = graphMotifs(graph, m, offset, step);
   // The labels say what the graph says: a path run both ways is a palindrome's.
-  const agreed = agreeWithGraph(family, graph, n, (f) => Math.round((f - offset) / step), minRidge);
+  const agreed = agreeWithGraph(family, graph, n, (f) => Math.round((f - offset) / step), minRidge, tau);
 
   const spans = [...agreed, ...plain, ...graphSpans].sort((a, b) => a.a - b.a || a.b - b.b || a.label.localeCompare(b.label));
   const motifs: Motif[] = spans.map((s) => {
-    const mo: Motif = { label: s.label, from: frameOf(s.a), to: frameOf(s.b) };
+    const mo: Motif = { label: s.label, from: frameOf(s.a), to: frameOf(s.b), score: brightness(s.evidence ?? tau, tau) };
     if (s.period !== undefined && (PERIODIC.has(s.label) || s.label === 'path-repetition')) mo.period_s = round3(s.period / fps);
     return mo;
   });
@@ -240,8 +240,8 @@ function round3(x: number): number {
  * repetition (a loop xx); one that ends in the mirror of where it began, a reflected state
  * repetition (A → A*). Spans are converted back to rows for merging.
  */
-function graphMotifs(graph: MotionGraph, offset: number, step: number): Span[] {
-  const row = (f: number) => Math.round((f - offset) / step);
+function graphMotifs(graph: MotionGraph, m: Matrices, offset: number, step: number): Span[] {
+  const row = (f: number) => Math.min(m.n - 1, Math.max(0, Math.round((f - offset) / step)));
   const byId = new Map(graph.nodes.map((nd) => [nd.id, nd]));
   const out: Span[] = [];
   for (const e of graph.edges) {
@@ -250,7 +250,13 @@ function graphMotifs(graph: MotionGraph, offset: number, step: number): Span[] {
     if (e.from === e.to) label = 'state-repetition';
     else if (from.mirrorOf === e.to) label = 'reflected-state-repetition';
     if (!label) continue;
-    for (const s of e.spans) out.push({ label, a: row(s.from), b: row(s.to) });
+    // The evidence: how close the traversal's end comes to its start (D), or to its mirror (D*).
+    const M = label === 'state-repetition' ? m.D : m.Dstar;
+    for (const s of e.spans) {
+      const a = row(s.from);
+      const b = row(s.to);
+      out.push({ label, a, b, evidence: M[a * m.n + b]! });
+    }
   }
   return mergeSpans(out, 0);
 }

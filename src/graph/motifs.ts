@@ -13,7 +13,23 @@ import type { MotifLabel, Ridge } from './types';
 import type { Matrices, TurningPoint } from './signals';
 import { median as medianOf } from '../similarity/sensitivity';
 
-export interface Span { label: MotifLabel; a: number; b: number; period?: number /* frames */ }
+export interface Span {
+  label: MotifLabel;
+  a: number;
+  b: number;
+  /** Frames. */
+  period?: number;
+  /** Distance of the evidence (a line's mean D or D*, a dwell's spread), for the score. */
+  evidence?: number;
+}
+
+/**
+ * The brightness of a signal at distance d in the plot drawn at the proximity τ = d(θ½):
+ * Z = exp(−β d) with β = ln 2 / τ, so 1 for an exact match and ½ at the proximity limit.
+ */
+export function brightness(d: number, tau: number): number {
+  return Math.round(1000 * Math.pow(2, -Math.max(0, d) / tau)) / 1000;
+}
 
 const FAMILY: ReadonlySet<MotifLabel> = new Set<MotifLabel>([
   'symmetric-cycle', 'asymmetric-cycle', 'symmetric-palindrome', 'asymmetric-palindrome',
@@ -52,6 +68,22 @@ function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['c
     for (let i = a; i <= b; i++) if (r.lag < lag[i]!) lag[i] = r.lag;
   }
   return lag;
+}
+
+/**
+ * What a run was read from, as a distance: the mean error of its turning points (palindromes:
+ * how closely the path retraces itself, or its mirror), else the depth of the parallel lines
+ * covering it (cycles: how closely the path repeats).
+ */
+function runEvidence(f: FamilyInput, a: number, b: number, code: Fam): number {
+  const tps = f.turning.filter((p) => p.t >= a && p.t <= b && (code === Fam.AntiPalindrome || !p.mirrored));
+  if (code !== Fam.Cycle && tps.length) return median(tps.map((p) => p.error))!;
+  const depths: number[] = [];
+  for (const r of f.ridges) {
+    if (r.kind !== 'parallel' || r.i0 > b || r.j1 < a) continue;
+    depths.push(r.depth);
+  }
+  return median(depths) ?? f.tau;
 }
 
 /** How many of the turning points have frame i within their retraced stretch. */
@@ -170,7 +202,9 @@ export function familyMotifs(f: FamilyInput): Span[] {
     // A mirrored half period without a full one in view (a clip under one cycle long).
     if ((label === 'anti-phase-cycle' || label === 'anti-palindrome') && period === undefined && half !== undefined) period = 2 * half;
     if (period === undefined) period = reversalPeriod(f.turning, r.a, r.b);
-    out.push(period === undefined ? { label, a: r.a, b: r.b } : { label, a: r.a, b: r.b, period });
+    const span: Span = { label, a: r.a, b: r.b, evidence: runEvidence(f, r.a, r.b, r.code as Fam) };
+    if (period !== undefined) span.period = period;
+    out.push(span);
   }
   return out;
 }
@@ -280,7 +314,10 @@ function reversalPeriod(tps: TurningPoint[], a: number, b: number): number | und
   return 2 * median(gaps)!;
 }
 
-/** Union of intervals, merged when overlapping or within `gap`; keeps the median period. */
+/**
+ * Union of intervals, merged when overlapping or within `gap`; keeps the median period and
+ * the length-weighted mean evidence.
+ */
 export function mergeSpans(spans: Span[], gap: number): Span[] {
   const byLabel = new Map<MotifLabel, Span[]>();
   for (const s of spans) {
@@ -292,10 +329,21 @@ export function mergeSpans(spans: Span[], gap: number): Span[] {
     list.sort((x, y) => x.a - y.a);
     let cur: Span | null = null;
     let periods: number[] = [];
+    let ev = 0;
+    let w = 0;
     const flush = () => {
       if (!cur) return;
       const p = median(periods);
-      out.push(p === undefined ? { label, a: cur.a, b: cur.b } : { label, a: cur.a, b: cur.b, period: p });
+      const o: Span = { label, a: cur.a, b: cur.b };
+      if (p !== undefined) o.period = p;
+      if (w > 0) o.evidence = ev / w;
+      out.push(o);
+    };
+    const add = (s: Span) => {
+      if (s.evidence === undefined) return;
+      const len = s.b - s.a + 1;
+      ev += s.evidence * len;
+      w += len;
     };
     for (const s of list) {
       if (cur && s.a <= cur.b + gap) {
@@ -305,7 +353,10 @@ export function mergeSpans(spans: Span[], gap: number): Span[] {
         flush();
         cur = { label, a: s.a, b: s.b };
         periods = s.period !== undefined ? [s.period] : [];
+        ev = 0;
+        w = 0;
       }
+      add(s);
     }
     flush();
   }
@@ -314,29 +365,40 @@ export function mergeSpans(spans: Span[], gap: number): Span[] {
 
 /** Plain-Z motifs read directly from ridges, turning points, stillness and symmetric runs. */
 export function plainMotifs(input: {
-  n: number; ridges: Ridge[]; turning: TurningPoint[]; still: [number, number][];
+  m: Matrices; ridges: Ridge[]; turning: TurningPoint[]; still: [number, number][];
   symmetric: Uint8Array; minRun: number; gap: number; reversalContrast: number;
 }): Span[] {
-  const { n } = input;
+  const { D, Dstar, n } = input.m;
   const spans: Span[] = [];
-  for (const [a, b] of input.still) spans.push({ label: 'stillness', a, b });
+  // Stillness: the spread of the dwell, its largest D from the middle pose.
+  for (const [a, b] of input.still) {
+    const t = (a + b) >> 1;
+    let spread = 0;
+    for (let i = a; i <= b; i++) spread = Math.max(spread, D[t * n + i]!);
+    spans.push({ label: 'stillness', a, b, evidence: spread });
+  }
   for (const r of input.ridges) {
     if (r.colour === 'cyan') continue;
-    if (r.kind === 'parallel') spans.push({ label: 'path-repetition', a: r.i0, b: Math.min(n - 1, r.j1), period: r.lag });
-    else if (r.contrast <= input.reversalContrast) spans.push({ label: 'path-reversal', a: r.i0, b: Math.min(n - 1, r.j0) });
+    if (r.kind === 'parallel') spans.push({ label: 'path-repetition', a: r.i0, b: Math.min(n - 1, r.j1), period: r.lag, evidence: r.depth });
+    else if (r.contrast <= input.reversalContrast) spans.push({ label: 'path-reversal', a: r.i0, b: Math.min(n - 1, r.j0), evidence: r.depth });
   }
   for (const p of input.turning) {
     if (p.mirrored) continue;
-    spans.push({ label: 'path-reversal', a: Math.max(0, p.t - p.reach), b: Math.min(n - 1, p.t + p.reach) });
+    spans.push({ label: 'path-reversal', a: Math.max(0, p.t - p.reach), b: Math.min(n - 1, p.t + p.reach), evidence: p.error });
   }
-  // Symmetric path: a run of symmetric poses (the white identity axis).
+  // Symmetric path: a run of symmetric poses (the white identity axis), as white as its
+  // median D*_ii.
   const sym = input.symmetric;
   let i = 0;
   while (i < n) {
     if (!sym[i]) { i++; continue; }
     let b = i;
     while (b + 1 < n && (sym[b + 1] || (b + 2 < n && sym[b + 2]))) b++;
-    if (b - i + 1 >= input.minRun) spans.push({ label: 'symmetric-path', a: i, b });
+    if (b - i + 1 >= input.minRun) {
+      const self: number[] = [];
+      for (let k = i; k <= b; k++) self.push(Dstar[k * n + k]!);
+      spans.push({ label: 'symmetric-path', a: i, b, evidence: median(self) });
+    }
     i = b + 1;
   }
   return mergeSpans(spans, input.gap);

@@ -8,6 +8,7 @@
  */
 import type { EdgeSpan, GraphEdge, GraphNode, MotionGraph } from './types';
 import type { Matrices, TurningPoint } from './signals';
+import { brightness } from './motifs';
 
 export type VisitKind = 'still' | 'turn' | 'anchor' | 'return' | 'start' | 'end';
 
@@ -105,7 +106,6 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   visits = dedupe(visits.concat(extra.filter((v) => inStill[v.t]! < 0)), g.mergeFrames);
   visits = oneDwell(m, visits, DRIFT * g.clusterDist, g.clusterDist);
 
-  if (process.env.PP_DEBUG) console.error("VISITS", visits.map((v) => `${g.frameOf(v.t)}:${v.kind}${v.pass ? "*" : ""}`).join(" "));
   // 3. Cluster visits into states by D, in time order. A real subject's returns drift (the
   // knee comes up a little higher each time): a visit joins the state of its nearest recent
   // visit within the tolerance, and stays within twice the tolerance (in angle) of all the
@@ -125,6 +125,8 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       let near = Infinity;
       let nearest = ks[ks.length - 1]!;
       for (const u of ks.slice(-RECENT_VISITS)) {
+        // Two turns in a row with a path between them are its two ends, never one state.
+        if (u === k - 1 && v.kind === 'turn' && visits[u]!.kind === 'turn' && departs(D, n, visits[u]!, v, DRIFT * g.clusterDist)) continue;
         const d = D[v.t * n + visits[u]!.t]!;
         if (d < near) { near = d; nearest = u; }
       }
@@ -229,7 +231,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
 
   // 6. Edges: paths between the same two states that follow the same route, forwards or
   // backwards (reversible).
-  interface Edge { from: number; to: number; spans: { p: PathSpan; backward: boolean }[]; reversible: boolean }
+  interface Edge { from: number; to: number; spans: { p: PathSpan; backward: boolean; dist: number }[]; reversible: boolean }
   // Traversals of one route by a real subject differ as its returns to one state do (measured
   // on the exercise trials: repeats 4–11°, reversals 5–11°, as mean D along the alignment).
   const pathTol = DRIFT * g.clusterDist;
@@ -256,10 +258,10 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       }
     }
     if (best) {
-      best.spans.push({ p, backward: bestBackward });
+      best.spans.push({ p, backward: bestBackward, dist: bestD });
       if (bestBackward && best.from !== best.to) best.reversible = true;
     } else {
-      edges.push({ from: p.from, to: p.to, spans: [{ p, backward: false }], reversible: false });
+      edges.push({ from: p.from, to: p.to, spans: [{ p, backward: false, dist: 0 }], reversible: false });
     }
   }
 
@@ -315,6 +317,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       mirrorOf: mirror[k]! >= 0 ? nodeId(mirror[k]!) : null,
       frames: vs.map((v) => g.frameOf(v.t)),
       dwell: vs.map((v) => [g.frameOf(v.a), g.frameOf(v.b)] as [number, number]),
+      score: brightness(vs.reduce((acc, v) => acc + D[v.t * n + medoid[k]!]!, 0) / vs.length, g.proximity),
       x: layout.x[k]!,
       y: layout.y[k]!,
     };
@@ -362,6 +365,8 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       mirrorOf: edgeMirror[k]! >= 0 ? edgeId(edgeMirror[k]!) : null,
       symmetric: edgeSym[k]!,
       spans,
+      // The first traversal is the route itself; the others' distances to it.
+      score: e.spans.length > 1 ? brightness(e.spans.slice(1).reduce((acc, x) => acc + x.dist, 0) / (e.spans.length - 1), g.proximity) : 1,
     };
   });
   return { nodes, edges: outEdges };

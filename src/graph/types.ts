@@ -29,6 +29,12 @@ export interface Motif {
   to: number;
   /** Period of a cyclic or palindromic motif, seconds. */
   period_s?: number;
+  /**
+   * How strongly the plot shows it, in (0, 1]: the brightness, at the proximity θ½, of the
+   * signal it was read from — Z = 2^(−d/d(θ½)) of the line's, stillness's or pass's distance d
+   * (docs/motion-graphs.md, "Scores"). 1 is exact; ½ is a line at the proximity limit.
+   */
+  score: number;
 }
 
 export interface Classification {
@@ -56,6 +62,8 @@ export interface GraphNode {
   y: number;
   /** Added by racemisation (drawn dotted); its frames are those of its mirror. */
   inferred?: boolean;
+  /** How tightly its visits agree, in (0, 1]: Z of their mean distance to the state's medoid. */
+  score: number;
 }
 
 export interface EdgeSpan {
@@ -87,6 +95,11 @@ export interface GraphEdge {
   symmetric: boolean;
   spans: EdgeSpan[];
   inferred?: boolean;
+  /**
+   * How closely its traversals follow one route, in (0, 1]: Z of their mean distance (along
+   * the best alignment, reversed for backward ones) to the first; 1 for a single traversal.
+   */
+  score: number;
 }
 
 export interface MotionGraph {

@@ -119,6 +119,15 @@ function ensureStyle(): void {
   document.head.appendChild(st);
 }
 
+/**
+ * How opaque a reading is drawn: a score of 1 (an exact match) fully, one at the proximity
+ * limit (½) or below faintly — weak readings lighter.
+ */
+export function scoreOpacity(score: number): number {
+  const s = Math.max(0, Math.min(1, 2 * score - 1));
+  return Math.round((0.25 + 0.75 * s) * 100) / 100;
+}
+
 /** A motif label in words: 'anti-phase-cycle' → 'anti-phase cycle'. */
 export function motifWords(label: string): string {
   return label.replace(/-/g, ' ').replace(/^anti /, 'anti-');
@@ -359,13 +368,15 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
         .attr('data-testid', `graph-edge-${e.id}`)
         .attr('tabindex', 0)
         .attr('role', 'button')
-        .attr('aria-label', `path ${e.name.replace(new RegExp(OVERLINE, 'g'), '')}${e.reversible ? ', reversible' : ''}, ${e.spans.length} traversal${e.spans.length === 1 ? '' : 's'}`);
+        .attr('aria-label', `path ${e.name.replace(new RegExp(OVERLINE, 'g'), '')}${e.reversible ? ', reversible' : ''}, ${e.spans.length} traversal${e.spans.length === 1 ? '' : 's'}`)
+        .attr('data-score', e.score)
+        .attr('opacity', scoreOpacity(e.score));
       grp.append('path').attr('class', 'line').attr('d', d)
         .attr('marker-end', `url(#${marker}-end)`)
         .attr('marker-start', e.reversible ? `url(#${marker}-start)` : null);
       grp.append('path').attr('class', 'hit').attr('d', d);
       setNotation(grp.append('text').attr('x', lx).attr('y', ly), e.name);
-      grp.append('title').text(`${e.name}: ${e.spans.map((s) => `${s.from}–${s.to}${s.backward ? ' (back)' : ''}`).join(', ')}`);
+      grp.append('title').text(`${e.name} (score ${e.score.toFixed(2)}): ${e.spans.map((s) => `${s.from}–${s.to}${s.backward ? ' (back)' : ''}`).join(', ')}`);
       bindItem(grp, framesOfEdge(e));
     }
     for (const p of placed) {
@@ -376,10 +387,12 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
         .attr('transform', `translate(${p.px},${p.py})`)
         .attr('tabindex', 0)
         .attr('role', 'button')
-        .attr('aria-label', `state ${p.name.replace(new RegExp(OVERLINE, 'g'), '')}${p.symmetric ? ', symmetric' : ''}, ${p.frames.length} visit${p.frames.length === 1 ? '' : 's'}`);
+        .attr('aria-label', `state ${p.name.replace(new RegExp(OVERLINE, 'g'), '')}${p.symmetric ? ', symmetric' : ''}, ${p.frames.length} visit${p.frames.length === 1 ? '' : 's'}`)
+        .attr('data-score', p.score)
+        .attr('opacity', scoreOpacity(p.score));
       grp.append('circle').attr('r', R);
       setNotation(grp.append('text'), p.name);
-      grp.append('title').text(`${p.name}: frames ${p.frames.join(', ')}`);
+      grp.append('title').text(`${p.name} (score ${p.score.toFixed(2)}): frames ${p.frames.join(', ')}`);
       bindItem(grp, framesOfNode(p));
     }
     markCursor();
@@ -541,11 +554,14 @@ export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): 
         if (b <= a) continue;
         lanesG.append('rect').attr('class', 'span').attr('x', a).attr('y', y).attr('width', Math.max(1, b - a)).attr('height', LANE)
           .attr('rx', 2).attr('fill', MOTIF_COLOURS[label])
+          // Weak readings lighter: the span's opacity follows its score.
+          .attr('fill-opacity', scoreOpacity(m.score))
           .attr('data-label', label)
+          .attr('data-score', m.score)
           .on('pointerenter', () => opts.onHover?.(m))
           .on('pointerleave', () => opts.onHover?.(null))
           .on('click', () => opts.onClick?.(m))
-          .append('title').text(`${label}: frames ${m.from}–${m.to}${m.period_s ? `, period ${m.period_s.toFixed(2)} s` : ''}`);
+          .append('title').text(`${label}: frames ${m.from}–${m.to}${m.period_s ? `, period ${m.period_s.toFixed(2)} s` : ''}, score ${m.score.toFixed(2)}`);
       }
     });
     drawMarks();

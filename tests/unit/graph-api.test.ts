@@ -169,17 +169,19 @@ describe('racemisation and exports', () => {
     expect(nl.links.every((l) => typeof (l as { source: unknown }).source === 'string')).toBe(true);
 
     const csv = motifsToCsv(a.motifs).trim().split('\n');
-    expect(csv[0]).toBe('label,from,to,period_s');
+    expect(csv[0]).toBe('label,from,to,period_s,score');
     expect(csv).toHaveLength(a.motifs.length + 1);
     for (const row of csv.slice(1)) {
-      const [label, from, to] = row.split(',');
+      const [label, from, to, , score] = row.split(',');
       expect(MOTIF_LABELS).toContain(label);
       expect(Number(to)).toBeGreaterThanOrEqual(Number(from));
+      expect(Number(score)).toBeGreaterThan(0);
+      expect(Number(score)).toBeLessThanOrEqual(1);
     }
   });
 
   it('GraphML escapes markup in names', () => {
-    const xml = toGraphML({ nodes: [{ id: 'a<b', name: 'A&"B"', symmetric: false, mirrorOf: null, frames: [1], dwell: [[1, 1]], x: 0, y: 0 }], edges: [] });
+    const xml = toGraphML({ nodes: [{ id: 'a<b', name: 'A&"B"', symmetric: false, mirrorOf: null, frames: [1], dwell: [[1, 1]], x: 0, y: 0, score: 1 }], edges: [] });
     expect(xml).toContain('id="a&lt;b"');
     expect(xml).toContain('A&amp;&quot;B&quot;');
   });
