@@ -101,7 +101,9 @@ function reversalCount(n: number, tps: TurningPoint[]): Uint16Array {
  * An anti-palindromic cycle turns at A and at A* and passes through X̄ between them: half its
  * turning points are mirrored. A palindrome with a stray mirrored one is still a palindrome.
  */
-const ANTI_PALINDROME_SHARE = 0.25;
+const ANTI_PALINDROME_SHARE = 1 / 3;
+/** The turning points a frame's kind of reversal is judged from: two turns and two passes. */
+const NEAREST_TURNS = 3;
 
 function mirroredShare(tps: TurningPoint[], a: number, b: number): number {
   const inside = tps.filter((p) => p.t >= a && p.t <= b);
@@ -168,14 +170,25 @@ export function familyMotifs(f: FamilyInput): Span[] {
     else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
   }
+  // A single reversal beside recurring ones belongs to them (the crosshatch goes on to the
+  // clip's last turn), not to the cycle its parallel lines also show.
+  const turns = (i: number) => rev[i]! + deep[i]! >= 1;
+  for (let i = 1; i < n; i++) if (code[i] === Fam.Cycle && turns(i) && code[i - 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
+  for (let i = n - 2; i >= 0; i--) if (code[i] === Fam.Cycle && turns(i) && code[i + 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
   extendOverDwells(f, code);
-  // 2. A run of reversals is anti-palindromic as a whole when its turns at A and A* alternate
-  // with mirrored passes through X̄ (the red and the cyan crosshatch 180° out of phase, thesis
-  // Fig. 66); otherwise only the stretches of clear passes are (the side kicks' turn).
+  // 2. Reversals are anti-palindromic where turns at A and A* alternate with mirrored passes
+  // through X̄ (the red and the cyan crosshatch 180° out of phase, thesis Fig. 66): a frame is,
+  // when a quarter of the turning points nearest to it in its run are mirrored — judged
+  // locally, so that squats beside a jog in one take stay symmetric palindromes. Elsewhere only
+  // the stretches of clear passes are (the side kicks' turn).
   for (const r of runs(code, f.gap)) {
     if (r.code !== Fam.Palindrome) continue;
-    const whole = mirroredShare(f.turning, r.a, r.b) >= ANTI_PALINDROME_SHARE;
-    for (let i = r.a; i <= r.b; i++) if (whole || deep[i]! >= 1) code[i] = Fam.AntiPalindrome;
+    const tps = f.turning.filter((p) => p.t >= r.a && p.t <= r.b);
+    for (let i = r.a; i <= r.b; i++) {
+      const near = tps.slice().sort((x, y) => Math.abs(x.t - i) - Math.abs(y.t - i)).slice(0, NEAREST_TURNS);
+      const share = near.length ? near.filter((p) => p.mirrored).length / near.length : 0;
+      if (share >= ANTI_PALINDROME_SHARE || deep[i]! >= 1) code[i] = Fam.AntiPalindrome;
+    }
   }
   const out: Span[] = [];
   for (const r of runs(code, f.gap)) {

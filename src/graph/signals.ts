@@ -115,7 +115,7 @@ const NO_RETRACE: Retrace = { count: 0, last: 0, error: 0, deep: false };
  * when half = 1). A step retraces when M(pair) − floor ≤ valley · (how far the path has left
  * Ψ_t), once it has left by leaveMin. Retracing must run on from the identity lobe: a real turn
  * is rounded (a hop, a loop of the hands), so the line may start a little away from the axis
- * (a gap of at most twice the lobe's reach, and a line more than twice as long as the gap: a
+ * (a gap of at most twice the lobe's reach, and a line more than 2.5 times as long as the gap: a
  * few retracing steps far out are the anti-diagonal crossing a parallel ridge, a path repeated
  * and not reversed); once started, more than maxMisses failing steps in a row end it.
  *
@@ -170,7 +170,7 @@ function retraceFrom(
   }
   // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
   if (floor > 0.25 * o.symDist && (seenMin < DEEP_FLOOR_VETO * floor || (!deep && minToPeak < FLOOR_VETO * floor))) return NO_RETRACE;
-  if (count <= 2 * gap) return NO_RETRACE;
+  if (count <= 2.5 * gap) return NO_RETRACE;
   return { count, last, error: sum / count, deep };
 }
 
