@@ -296,6 +296,12 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
     }
     if (best >= 0) { edgeMirror[x] = best; edgeMirror[best] = x; }
   }
+  // The mirror of a path run both ways is run both ways (W commutes with reversing time): a
+  // short take may show xa once and (xa)* back and forth, the thesis draws both double-headed.
+  for (let x = 0; x < edges.length; x++) {
+    const y = edgeMirror[x]!;
+    if (y >= 0 && edges[y]!.reversible && edges[x]!.from !== edges[x]!.to) edges[x]!.reversible = true;
+  }
 
   // 8. Names in the thesis's notation and node layout in the composite basis.
   const order = members.map((vs, k) => ({ k, first: Math.min(...vs.map((v) => v.t)) })).sort((a, b) => a.first - b.first);
