@@ -1,0 +1,108 @@
+/**
+ * The thesis's reading of every annotated real segment (tests/fixtures/readings.json: chapter
+ * 3.4's definitions applied to Fox et al.'s exercise annotation, the karate drills and the
+ * walks) against the program's, analysed alone and on its frames of the whole trial: the
+ * segment's label and the motion graph's shape. Skipped without the data folder. Trials are
+ * read every second frame (60 fps, the rate the graph code reads at) with the WASM kernel.
+ *
+ * Segments the reading does not get right yet are listed with the reason (docs/readings.md,
+ * "What is not read right"); their tests are expected to fail, so a reading that starts
+ * getting one right shows up here and the list is shortened.
+ */
+import { readFileSync } from 'node:fs';
+import { expect, it } from 'vitest';
+import { loadTrial, type TrialMatrices } from '../../bench/graphData';
+import { judgeSegment, loadReadings, readSegmentAlone, readTrial, type ReadingSegment, type SegmentResult } from '../../bench/readingsCheck';
+import type { MotionReading } from '../../src/graph/index';
+import { DATA_DIR, dataPath, describeData } from '../dataDir';
+
+const fixture = loadReadings();
+const key = (s: ReadingSegment) => `${s.trial} ${s.segment} ${s.from}`;
+
+/** The label is not the thesis's on these (alone or in the trial), and why. */
+const LABEL_NOT_YET: Record<string, string> = {
+  '13_31 Twist 1': 'one slow twist each way: the right twist is no mirror of the left (best D* 14–20°, the subject\'s own asymmetry), no mirrored line through the pass',
+  '13_31 ToeTouch1 985': 'two touches only, through a standing pose 15–28° off symmetric',
+  '13_31 Twist 1393': 'a 1.8 s fragment of the twist, passes 11–12° off symmetric but no mirrored line',
+  '13_31 Jog 1609': 'the jog stops a third of the way into the annotated block, and its knee lift (15° from the pass) is no larger than the pass\'s own asymmetry (15°): walking in place reads the same',
+};
+
+/** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
+const SHAPE_NOT_YET: Record<string, string> = {
+  '13_30 JumpJack 1': 'two jacks in 1.8 s: the edge between the turns is run once',
+  '13_30 Twist 217': 'one and a half twists: the path to A is run once, its mirror once',
+  '13_30 KneeRaise 805': 'the knee tops drift more than the states\' tolerance between raises',
+  '13_31 Twist 1': LABEL_NOT_YET['13_31 Twist 1']!,
+  '13_31 KneeRaise 397': 'left, right, right, left: the raises on one side are not mirrored by the next',
+  '13_31 ToeTouch1 985': LABEL_NOT_YET['13_31 ToeTouch1 985']!,
+  '13_31 Twist 1393': LABEL_NOT_YET['13_31 Twist 1393']!,
+  '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
+  '13_31 ArmCircle 2053': 'the circles change size: their returns spread over more than the tolerance',
+  '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
+  '135_04 FrontKicks 121': 'the third stance comes back 12° from the first, at the tolerance: the kicks\' paths are not paired',
+};
+/** Alone the first and last squat of 13_30 are cut by the segment's ends; in its trial the graph has the shape. */
+const SHAPE_IN_TRIAL_ONLY_OK = new Set(['13_30 Squat 1417']);
+
+interface Judged { alone: SegmentResult; inTrial: SegmentResult }
+const judged = new Map<string, Judged>();
+
+/** Reads each trial once (whole, and every segment of it alone). */
+function judge(seg: ReadingSegment): Judged {
+  const k = key(seg);
+  if (!judged.has(k)) {
+    const m: TrialMatrices = loadTrial(DATA_DIR, seg.trial, 2);
+    const whole: MotionReading = readTrial(m);
+    for (const s of fixture.segments.filter((x) => x.trial === seg.trial)) {
+      const shape = fixture.shapes[s.reading] ?? {};
+      judged.set(key(s), { alone: judgeSegment(readSegmentAlone(m, s.from, s.to), s, shape), inTrial: judgeSegment(whole, s, shape) });
+    }
+  }
+  return judged.get(k)!;
+}
+
+describeData('the thesis\'s readings of the annotated real segments', () => {
+  it('the fixture\'s exercise ranges are the annotation\'s (MANIFEST.md, "Exercise segments")', () => {
+    const manifest = readFileSync(dataPath('MANIFEST.md'), 'utf8');
+    const rows = new Map<string, [string, number, number][]>();
+    for (const line of manifest.split('\n')) {
+      const m = /^\| (\d\d_\d\d) \| ((?:\w+ \d+-\d+ \([^)]*\);? ?)+)\|$/.exec(line.trim());
+      if (!m) continue;
+      rows.set(m[1]!, [...m[2]!.matchAll(/(\w+) (\d+)-(\d+)/g)].map((x) => [x[1]!, Number(x[2]), Number(x[3])]));
+    }
+    expect([...rows.keys()].sort()).toEqual(['13_30', '13_31', '14_14', '14_20']);
+    for (const [trial, segs] of rows) {
+      const mine = fixture.segments.filter((s) => s.trial === trial).map((s) => [s.from, s.to]);
+      expect(mine).toEqual(segs.map(([, a, b]) => [a, b]));
+    }
+  });
+
+  for (const seg of fixture.segments) {
+    const k = key(seg);
+    const name = `${seg.trial} ${seg.segment} (${seg.from}–${seg.to})`;
+    const labelTest = k in LABEL_NOT_YET ? it.fails : it;
+    labelTest(`${name} reads as ${seg.reading}, alone and in its trial`, () => {
+      const { alone, inTrial } = judge(seg);
+      expect(alone.found).toBe(seg.reading);
+      expect(inTrial.found).toBe(seg.reading);
+    });
+    const shapeTest = k in SHAPE_NOT_YET ? it.fails : it;
+    shapeTest(`${name}: the graph has the thesis's shape for ${seg.reading}`, () => {
+      const { alone, inTrial } = judge(seg);
+      expect(inTrial.shapeFailures).toEqual([]);
+      if (!SHAPE_IN_TRIAL_ONLY_OK.has(k)) expect(alone.shapeFailures).toEqual([]);
+    });
+  }
+
+  // The figure `npm run readings` ends with; measured 79.9 % when this was written.
+  it('frame-weighted agreement over all segments, alone and in their trials, stays at 78 % or more', () => {
+    let agree = 0;
+    let total = 0;
+    for (const seg of fixture.segments) {
+      const { alone, inTrial } = judge(seg);
+      agree += alone.agreement * alone.frames + inTrial.agreement * inTrial.frames;
+      total += alone.frames + inTrial.frames;
+    }
+    expect(agree / total).toBeGreaterThanOrEqual(0.78);
+  });
+});
