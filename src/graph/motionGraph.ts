@@ -296,6 +296,41 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
     }
     if (best >= 0) { edgeMirror[x] = best; edgeMirror[best] = x; }
   }
+  // Whole paths pair as mirrors even where their end states were not found to (a real subject's
+  // stances on the two sides are a little different; the kicks from them mirror each other
+  // more closely): a path whose traversal is close under D* to another's is its mirror, and
+  // their asymmetric ends become mirror pairs. A symmetric end is its own mirror.
+  const endsMirror = (a: number, b: number) => (symmetric[a]! || symmetric[b]!)
+    ? a === b && symmetric[a]!
+    : a !== b && (mirror[a] === b || (mirror[a]! < 0 && mirror[b]! < 0));
+  for (let x = 0; x < edges.length; x++) {
+    if (edgeMirror[x]! >= 0 || edgeSym[x]) continue;
+    const e = edges[x]!;
+    let best = -1;
+    let bestD = Infinity;
+    let bestFlip = false;
+    for (let y = x + 1; y < edges.length; y++) {
+      if (edgeMirror[y]! >= 0 || edgeSym[y]) continue;
+      const f = edges[y]!;
+      for (const flip of [false, true]) {
+        if (flip && !(e.reversible || f.reversible)) continue;
+        const [ff, ft] = flip ? [f.to, f.from] : [f.from, f.to];
+        if (!endsMirror(e.from, ff) || !endsMirror(e.to, ft)) continue;
+        const ref = orient(e.spans[0]!);
+        const other = flip ? reverse(orient(f.spans[0]!)) : orient(f.spans[0]!);
+        const d = pathDistance(Dstar, n, ref, other);
+        if (d <= 2 * g.proximity && d < MIRROR_PATH * pathDistance(D, n, ref, other) && d < bestD) { bestD = d; best = y; bestFlip = flip; }
+      }
+    }
+    if (best < 0) continue;
+    edgeMirror[x] = best;
+    edgeMirror[best] = x;
+    const f = edges[best]!;
+    const [ff, ft] = bestFlip ? [f.to, f.from] : [f.from, f.to];
+    for (const [a, b] of [[e.from, ff], [e.to, ft]] as const) {
+      if (!symmetric[a]! && a !== b && mirror[a]! < 0 && mirror[b]! < 0) { mirror[a] = b; mirror[b] = a; }
+    }
+  }
   // The mirror of a path run both ways is run both ways (W commutes with reversing time): a
   // short take may show xa once and (xa)* back and forth, the thesis draws both double-headed.
   for (let x = 0; x < edges.length; x++) {

@@ -39,7 +39,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
   '13_31 ArmCircle 2053': 'the circles change size: their returns spread over more than the tolerance',
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
-  '135_04 FrontKicks 121': 'the third stance comes back 12° from the first, at the tolerance: the kicks\' paths are not paired',
 };
 /** Alone the first and last squat of 13_30 are cut by the segment's ends; in its trial the graph has the shape. */
 const SHAPE_IN_TRIAL_ONLY_OK = new Set(['13_30 Squat 1417']);
