@@ -601,6 +601,15 @@ function reverse(s: Int32Array): Int32Array {
 }
 
 /**
+ * Distance between the traversals [a0, b0] and [a1, b1] (rows) of two paths, the second read
+ * backwards when `backward`: the measure paths are clustered and mirrored by (for reports).
+ */
+export function traversalDistance(M: Float32Array, n: number, a0: number, b0: number, a1: number, b1: number, backward = false): number {
+  const q = resample(a1, b1);
+  return pathDistance(M, n, resample(a0, b0), backward ? reverse(q) : q);
+}
+
+/**
  * Distance between two paths: the mean of M along the best monotone alignment of their
  * samples (dynamic time warping), so that two traversals of one route at different tempi,
  * or with dwell ends cut a little differently, still match.
