@@ -90,7 +90,8 @@ export function loadTrial(dataDir: string, trial: string, step = 1): TrialMatric
 
 /** Every real AMC trial in the data folder, by file stem. */
 export const REAL_TRIALS = [
-  '01_01', '02_01', '05_01', '05_02', '05_04', '07_03', '07_05', '09_06', '11_01', '13_39', '16_15',
+  '01_01', '02_01', '05_01', '05_02', '05_04', '07_03', '07_05', '09_06', '11_01', '13_30', '13_31', '13_39',
+  '14_14', '14_20', '16_15',
   '49_18', '55_02', '131_01', '131_02', '131_03', '131_04', '131_07', '135_02', '135_03', '135_04',
   '135_05', '135_07', '135_08', '135_09', '135_10', 'unverified-05_pirouette', 'unverified-backflip',
   'unverified-charleston1', 'unverified-zombie',

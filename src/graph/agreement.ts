@@ -1,6 +1,5 @@
 /**
- * The motif labels and the motion graph say the same thing (docs/motion-graphs.md, "Labels
- * and graph agree"). The plot is read first; where the graph then finds a path traversed
+ * The motif labels and the motion graph say the same thing (docs/motion-graphs.md §7). The plot is read first; where the graph then finds a path traversed
  * forwards and backwards along one route — a reversible edge — the thesis's definition of a
  * palindrome holds on those frames (3.2.4, 3.4.5), even where the perpendicular lines were too
  * faint to read as turning points and only the parallel ones were: those frames are

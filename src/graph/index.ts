@@ -1,5 +1,5 @@
 /**
- * Motion graphs by program (issue 4; thesis chapter 3; MATH.md §4, §5, §8, §10): reads a
+ * Motion graphs by program (thesis chapter 3; docs/motion-graphs.md): reads a
  * clip's Z/Z* plot — stillness, turning points, symmetric poses, ridges parallel and
  * perpendicular to the identity axis in Z and Z* — into the motifs of chapter 3.2–3.4, a
  * whole-clip classification and the motion graph of states and paths.
@@ -178,7 +178,7 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   return { motifs, classification, graph, ridges, turning: turningOut, rowFrame: frameOf, thresholds: th };
 }
 
-/** Each traversal's root displacement in the body frame at its start (MATH.md §9). */
+/** Each traversal's root displacement in the body frame at its start (docs/motion-graphs.md §6.8). */
 function addMoves(graph: MotionGraph, input: MotionInput, offset: number): void {
   const xz = input.rootXZ!;
   const hd = input.heading!;

@@ -262,7 +262,7 @@ function lagProfileAt(M: Float32Array, n: number, a: number, b: number, k: numbe
 }
 
 /**
- * The period of a run from its lag profile r(k) = median_i D(i, i+k) (MATH.md §10): the
+ * The period of a run from its lag profile r(k) = median_i D(i, i+k) (docs/motion-graphs.md §3): the
  * first deep minimum after the identity lobe (under half of the profile's peak so far),
  * looked for up to 1.6 × the ridges' lag `hint`, refined to a fraction of a frame by a
  * parabola through the minimum and its neighbours.
@@ -287,7 +287,7 @@ export function lagPeriod(m: Matrices, a: number, b: number, hint: number): numb
 }
 
 /**
- * Anti-phase test on the lag profiles of a run (MATH.md §10): r(k) = median_i D(i, i+k) and
+ * Anti-phase test on the lag profiles of a run (docs/motion-graphs.md §3): r(k) = median_i D(i, i+k) and
  * r*(k) the same of D*. In anti-phase motion the mirrored path comes back half a period on:
  * r* dips near P/2 to well under r there (cyan stripes between the red), and well under its
  * own level elsewhere. A limp breaks this; a symmetric cycle has r* ≈ r.

@@ -1,5 +1,5 @@
 /**
- * The motion graph (MATH.md §8, §10; thesis 3.2, 3.5, 3.6.2): nodes are configuration states
+ * The motion graph (docs/motion-graphs.md §6; thesis 3.2, 3.5, 3.6.2): nodes are configuration states
  * where the path dwells, turns back or returns; edges are the paths between consecutive
  * visits, clustered by path similarity. Mirror pairs A / A* are found through D*, symmetric
  * states through D*_ii; a path matching another's reverse makes one reversible edge, one
@@ -65,7 +65,7 @@ const RECENT_VISITS = 3;
 /**
  * A repeated turn comes back within 1.5 × the cluster tolerance (in angle; 2.25 in distance)
  * of its last visits: on the real exercise trials the returns of one turn sit 3–11° from the
- * last, different turns ≥ 20° apart (docs/motion-graphs.md, "Real subjects").
+ * last, different turns ≥ 20° apart (docs/motion-graphs.md §4.5).
  */
 const DRIFT = 2.25;
 /**

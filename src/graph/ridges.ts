@@ -1,5 +1,5 @@
 /**
- * Lines in the Z/Z* plot away from the identity axis (MATH.md §5, §10): a path repeated shows
+ * Lines in the Z/Z* plot away from the identity axis (docs/motion-graphs.md §3): a path repeated shows
  * as a valley of D parallel to the axis, a path retraced backwards as one perpendicular to it,
  * and in D* the same for the mirrored path. Read row by row: the local minima of D(i, ·) (and
  * D*(i, ·)) below τ beyond the identity lobe, linked from row to row with slope ≈ +1

@@ -1,5 +1,5 @@
 /**
- * Per-frame readings of the Z/Z* plot near its identity axis (MATH.md §4, §10):
+ * Per-frame readings of the Z/Z* plot near its identity axis (docs/motion-graphs.md §3, §4):
  * symmetric poses, stillness spans, and turning points from the anti-diagonal profiles
  * D(t−k, t+k) (palindromes) and D*(t−k, t+k) (anti-palindromes).
  *
@@ -185,8 +185,7 @@ function retraceFrom(
  * A real subject is never exactly symmetric: the pose it passes through keeps a small
  * asymmetry A₀ (D*_tt > 0), and since Ψa·WΨb = Sa·Sb − Aa·Ab, every pair mirrored about t
  * carries the same offset, D*(t−k, t+k) ≈ D*_tt + (what the mirror fails to retrace). The
- * mirrored test therefore measures the excess over D*_tt (docs/motion-graphs.md, "Real
- * subjects"). Its centre is a local minimum of D*_tt: a symmetric pose, or a deep pass up to
+ * mirrored test therefore measures the excess over D*_tt (docs/motion-graphs.md §4.2). Its centre is a local minimum of D*_tt: a symmetric pose, or a deep pass up to
  * twice θ_s (in angle) off the axis — a real subject may turn through 20° of asymmetry between
  * knee raises 60° from it.
  */

@@ -1,8 +1,8 @@
 /**
  * Thresholds of the plot reader, all as joint angles or seconds so they transfer between
- * clips, frame rates and subsamplings (MATH.md §4, §10). A joint turned by θ from another has
- * d = 1 − cos(θ/2); D is the weighted mean of d over the joints, so an angle threshold θ means
- * "the joints differ by about θ".
+ * clips, frame rates and subsamplings (docs/motion-graphs.md §2). A joint turned by θ from
+ * another has d = 1 − cos(θ/2); D is the weighted mean of d over the joints, so an angle
+ * threshold θ means "the joints differ by about θ".
  */
 
 export interface GraphThresholds {
@@ -20,20 +20,24 @@ export interface GraphThresholds {
    * angle (the bright square on the identity axis).
    */
   stillnessAngle: number;
-  /** Cluster tolerance (degrees): key states and paths closer than this are the same. */
+  /**
+   * Cluster tolerance (degrees): key states closer than this are the same; a repeated turn
+   * follows its drift, and paths match, up to 1.5 times it (docs/motion-graphs.md §4.5, §4.7).
+   */
   clusterTolerance: number;
   /** Shortest ridge (seconds) read as a repeated or reversed path. */
   minRidge: number;
 }
 
 /**
- * Defaults chosen on the CMU trials and the synthetic gallery (docs/motion-graphs.md has the
- * measurements): θ½ = 15° keeps the walking trials' mirrored half-period valleys (row minima
- * of D*: 7.6–14.6°) while random lags sit at 14–24°; θ_s = 12° is MATH.md §4's; stillness
- * 4° over 0.3 s holds for the calibration pose (under 2° of sensor noise) and never for
- * walking (15–23° in 0.3 s); the cluster tolerance 8° merges one state's returns (walking:
- * 2.4–5.9°) and keeps apart A and A* (16–24°) and a side-kick stance from the half-turned
- * pose (10°).
+ * Defaults chosen on the CMU trials and the synthetic gallery (docs/motion-graphs.md §2, §4;
+ * docs/readings.md §3 has the measurements): θ½ = 15° keeps the walking trials' mirrored
+ * half-period valleys (row minima of D*: 7.6–14.6°) while random lags sit at 14–24°; θ_s = 15°
+ * takes in the real symmetric exercises (D*_ii 7.5–12.3°, p10–p90; a lopsided subject up to
+ * 15°) and 5 % of a walker's frames; stillness 4° over 0.3 s holds for the calibration pose
+ * (under 2° of sensor noise) and never for walking (15–23° in 0.3 s); the cluster tolerance
+ * 8° merges one state's returns (walking: 2.4–5.9°) and keeps apart A and A* (16–24°) and a
+ * side-kick stance from the half-turned pose (10°).
  */
 export const DEFAULT_THRESHOLDS: Readonly<GraphThresholds> = Object.freeze({
   thetaHalf: 15,

@@ -1,6 +1,6 @@
 /**
  * Shapes of the motion-graph analysis: motifs (chapter 3.2–3.4), the whole-clip
- * classification and the motion graph (MATH.md §8). Plain data, JSON-ready: the CLI writes it
+ * classification and the motion graph (docs/motion-graphs.md). Plain data, JSON-ready: the CLI writes it
  * as is, the page draws it. Frame numbers are 1-based file frames (frameOffset + index·step).
  */
 
@@ -32,7 +32,7 @@ export interface Motif {
   /**
    * How strongly the plot shows it, in (0, 1]: the brightness, at the proximity θ½, of the
    * signal it was read from — Z = 2^(−d/d(θ½)) of the line's, stillness's or pass's distance d
-   * (docs/motion-graphs.md, "Scores"). 1 is exact; ½ is a line at the proximity limit.
+   * (docs/motion-graphs.md §8). 1 is exact; ½ is a line at the proximity limit.
    */
   score: number;
 }
@@ -76,7 +76,7 @@ export interface EdgeSpan {
   /**
    * Horizontal root displacement over the traversal, metres, in the body frame at its start
    * ([sideways x, forward z]); present when rootXZ and heading were given. The path feature
-   * Δx of MATH.md §9 (the Markov walk turns it to the figure's heading).
+   * Δx the Markov walk uses (docs/motion-graphs.md §6.8; it turns it to the figure's heading).
    */
   move?: [number, number];
 }
@@ -107,7 +107,7 @@ export interface MotionGraph {
   edges: GraphEdge[];
 }
 
-/** A line read from the plot (MATH.md §5): parallel or perpendicular to the identity axis. */
+/** A line read from the plot (docs/motion-graphs.md §3): parallel or perpendicular to the identity axis. */
 export interface Ridge {
   kind: 'parallel' | 'perpendicular';
   /** red: Z only; cyan: Z* only (mirrored); white: both. */

@@ -1,5 +1,5 @@
 /**
- * The motion graph view (issue 4; MATH.md §8; thesis Figs. 10, 64–71): states laid out in
+ * The motion graph view (docs/motion-graphs.md §6; thesis Figs. 10, 64–71): states laid out in
  * the composite basis — symmetric states on the vertical symmetry axis, A on one side and
  * A* opposite — paths as arrows, double-headed when reversible, loops for paths that return
  * to their state, racemised mirrors dotted. Labels in the thesis's notation (overbar, *,

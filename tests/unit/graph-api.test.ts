@@ -89,7 +89,7 @@ describe('frames and invariances', () => {
     });
 });
 
-describe('path displacement (MATH.md §9 path feature)', () => {
+describe('path displacement (the path feature, docs/motion-graphs.md §6.8)', () => {
   it('walking paths carry the root displacement, forward in the body frame; marching in place does not move', () => {
     const w = synth('walking');
     const a = analyzeMotion({ D: w.D, Dstar: w.Dstar, n: w.n, fps: w.fps, frameStep: 2, rootXZ: w.state.rootXZ, heading: w.state.heading });

@@ -1,5 +1,5 @@
 /**
- * The synthetic gallery (issue 4, Validation): each motion gets its intended label and graph
+ * The synthetic gallery (docs/motion-graphs.md §10): each motion gets its intended label and graph
  * shape across noise levels and periods. Truths come from the synthesiser's construction
  * (meta.period_s, meta.expected), not from earlier runs of the analysis.
  */

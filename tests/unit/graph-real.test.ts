@@ -1,5 +1,5 @@
 /**
- * Motion graphs on real CMU trials (issue 4, Validation; skipped without the data folder).
+ * Motion graphs on real CMU trials (docs/motion-graphs.md §10; skipped without the data folder).
  * Walking → anti-phase cycle with the gait period; the calibration pose 135_08 → stillness;
  * the subject-135 karate trials → graphs with mirror pairs A / A*. Trials are subsampled
  * (the analysis reads the plot at 60 fps; the long kata at 30 fps) to keep the run short.
