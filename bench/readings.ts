@@ -6,7 +6,7 @@
  * its last line, `real-trial agreement: X %`: the share of agreeing frames over all annotated
  * real segments, both readings counted (frame-weighted).
  *
- * Run: `npm run readings [-- --data DIR] [--md]` (--md: only the tables, for docs/readings.md).
+ * Run: `npm run readings [-- --data DIR]`; its tables are docs/readings.md §2.
  * Trials are read every second frame (60 fps, the rate the graph code reads at anyway).
  */
 import { existsSync } from 'node:fs';

@@ -351,7 +351,7 @@ describe('the motion graph of the demo clips', () => {
     const csv = await download('export-motifs-csv');
     expect(csv.name).toBe('jumping-jacks_motifs.csv');
     const rows = csv.text.trim().split('\n');
-    expect(rows[0]).toBe('label,from,to,period_s');
+    expect(rows[0]).toBe('label,from,to,period_s,score');
     expect(rows.slice(1).map((r) => r.split(',')[0]).sort()).toEqual([...bandSpans].sort());
     const mj = JSON.parse((await download('export-motifs-json')).text) as { motifs: { label: string; from: number; to: number }[]; classification: { labels: string[] } };
     expect(mj.classification.labels[0]).toBe('symmetric-palindrome');
