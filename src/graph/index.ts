@@ -209,23 +209,27 @@ export function analyzeMotion(input: MotionInput, options?: Partial<GraphThresho
 }
 
 /**
- * Where to anchor a cycle. Any phase would do for a plain cycle (its start); an anti-phase
- * cycle is anchored at the phase whose mirror comes back most clearly half a period later
+ * Where to anchor a cycle. A plain cycle is anchored at the phase of its first period that
+ * returns most closely a period later; an anti-phase cycle at the phase whose mirror comes back most clearly half a period later
  * against the pose itself — the largest D − D* there: far from the pose (an asymmetric A, well
  * off the symmetry axis) yet close to its mirror — so that A and A* are found even when the
  * mirror relation is weak, and never at the mildest phase, which a real walker may pass within
  * θ_s of symmetric.
  */
 function anchorPhase(m: Matrices, s: Span): number {
-  if (s.label !== 'anti-phase-cycle' || !s.period) return s.a;
+  if (!s.period) return s.a;
   const { D, Dstar, n } = m;
   const P = s.period;
   let best = s.a;
-  let bestGap = -Infinity;
+  let bestScore = -Infinity;
+  const anti = s.label === 'anti-phase-cycle';
   for (let i = s.a; i < Math.min(s.b, s.a + P); i++) {
-    for (let j = Math.ceil(i + 0.3 * P); j <= Math.min(n - 1, s.b, Math.floor(i + 0.7 * P)); j++) {
-      const gap = D[i * n + j]! - Dstar[i * n + j]!;
-      if (gap > bestGap) { bestGap = gap; best = i; }
+    // Anti-phase: the mirror half a period on, against the pose itself (largest D − D*). Plain
+    // cycle: the clearest return a period on (a real take may start before the cycle settles).
+    const [lo, hi] = anti ? [0.3, 0.7] : [0.7, 1.3];
+    for (let j = Math.ceil(i + lo * P); j <= Math.min(n - 1, s.b, Math.floor(i + hi * P)); j++) {
+      const score = anti ? D[i * n + j]! - Dstar[i * n + j]! : -D[i * n + j]!;
+      if (score > bestScore) { bestScore = score; best = i; }
     }
   }
   return best;

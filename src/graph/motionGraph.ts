@@ -500,7 +500,10 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
         const v = M[seed + j]!;
         if (v < bestV) { bestV = v; best = j; }
       }
-      const ok = best >= 0 && (mirrored ? mirrorLike(bestV, D[seed + best]!, g.proximity) : bestV <= g.clusterDist)
+      // A plain cycle's returns drift as a repeated turn's do (arm circles growing); an
+      // anti-phase cycle's own returns stay tight, its mirror does the work.
+      const returnTol = c.antiPhase ? g.clusterDist : DRIFT * g.clusterDist;
+      const ok = best >= 0 && (mirrored ? mirrorLike(bestV, D[seed + best]!, g.proximity) : bestV <= returnTol)
         // A best match on the window's edge is the window (or the run) cutting a slope.
         && best !== j0 && best !== j1;
       // A missed visit ends the chain: stepping over it would join two paths into one.

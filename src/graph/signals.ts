@@ -140,6 +140,7 @@ function retraceFrom(
   let peak = 0;
   let seenMin = Infinity;
   let minToPeak = Infinity;
+  let farthest = 0;
   for (let k = 1; k <= kmax; k++) {
     const lo = t - k + half;
     const hi = t + k;
@@ -166,11 +167,16 @@ function retraceFrom(
     count++;
     last = k;
     sum += raw;
+    if (left > farthest) farthest = left;
     if (red && red[lo * n + hi]! >= PASS_DEPTH * floor) deep = true;
   }
   // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
   if (floor > 0.25 * o.symDist && (seenMin < DEEP_FLOOR_VETO * floor || (!deep && minToPeak < FLOOR_VETO * floor))) return NO_RETRACE;
   if (count <= 2.5 * gap) return NO_RETRACE;
+  // A line stands out only where its surroundings are dark: the path must leave the proximity
+  // of the turning pose (small arm circles, all within θ½ of each other, show no reversal).
+  // (A pass is judged by its depth instead.)
+  if (!red && farthest < o.tau) return NO_RETRACE;
   return { count, last, error: sum / count, deep };
 }
 
