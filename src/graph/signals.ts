@@ -95,7 +95,8 @@ const PASS_OFF_AXIS = 4;
  * pass itself. One under half D*_tt on the way out to the turning states (under a quarter
  * anywhere, for a deep pass) is the anti-phase relation crossing the anti-diagonal — walking,
  * in place or not, where the mirror comes back half a period on — not a reversal through the
- * pass. Measured: walking 0.32–0.42 of D*_tt, the exercises' passes 0.47 and more.
+ * pass. Measured (docs/readings.md §3): a walker's pairs dip to 0.18–0.42 of D*_tt there, the
+ * exercises' passes read stay at 0.45 and above.
  */
 const FLOOR_VETO = 0.5;
 const DEEP_FLOOR_VETO = 0.25;
