@@ -1,5 +1,5 @@
 /**
- * Motion graphs by program (issue 4; thesis chapter 3; MATH.md §4, §5, §8, §10): reads a
+ * Motion graphs by program (thesis chapter 3; docs/motion-graphs.md): reads a
  * clip's Z/Z* plot — stillness, turning points, symmetric poses, ridges parallel and
  * perpendicular to the identity axis in Z and Z* — into the motifs of chapter 3.2–3.4, a
  * whole-clip classification and the motion graph of states and paths.
@@ -9,8 +9,9 @@
 import { angleToDistance, resolveThresholds, type GraphThresholds } from './thresholds';
 import { stillnessSpans, symmetricFrames, turningPoints, type Matrices } from './signals';
 import { findRidges } from './ridges';
-import { familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
+import { brightness, familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
 import { buildMotionGraph, type CycleAnchor } from './motionGraph';
+import { agreeWithGraph } from './agreement';
 import type { Classification, Motif, MotifLabel, MotionAnalysis, MotionGraph, Ridge } from './types';
 
 export { DEFAULT_THRESHOLDS, angleToDistance, distanceToAngle, resolveThresholds, type GraphThresholds } from './thresholds';
@@ -73,6 +74,8 @@ function decimate(input: MotionInput, stride: number): Matrices {
 const VALLEY = 0.5;
 /** Reversals must retrace far better than the path's own spread (walking's weak ones do not). */
 const REVERSAL_VALLEY = 0.3;
+/** Steps of an anti-diagonal that may fail in a row before a reversal's line is taken to end. */
+const MAX_MISSES = 2;
 /**
  * A perpendicular ridge away from the axis counts as a path reversal only when nearly exact
  * (its depth ≤ 5 % of the rise before it): the walking trials show faint anti-diagonal
@@ -116,12 +119,19 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
 
   const symmetric = symmetricFrames(m, symDist);
   const still = stillnessSpans(m, stillDist, Math.max(2, sec(th.minStillness)));
-  const turning = turningPoints(m, tau, REVERSAL_VALLEY, leaveMin, Math.max(2, Math.round(minRidge / 3)), sec(0.1));
+  const turning = turningPoints(m, {
+    tau, valley: REVERSAL_VALLEY, leaveMin, minSteps: Math.max(2, Math.round(minRidge / 3)), suppress: sec(0.1),
+    symDist, maxMisses: MAX_MISSES,
+  });
   const ridges = findRidges(m, tau, VALLEY, leaveMin, minRidge);
 
-  const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge });
-  const plain = plainMotifs({ n, ridges, turning, still, symmetric, minRun: minRidge, gap: sec(0.1), reversalContrast: RIDGE_REVERSAL_CONTRAST });
+  const family = familyMotifs({ m, tau, ridges, turning, symmetric, gap: sec(0.2), minRun: minRidge, still, sameState: clusterDist });
+  const plain = plainMotifs({ m, ridges, turning, still, symmetric, minRun: minRidge, gap: sec(0.1), reversalContrast: RIDGE_REVERSAL_CONTRAST });
 
+  // A shallow pass through symmetry is a state of the graph only where it is part of an
+  // anti-palindrome (between reversals at A and A*).
+  const anti = family.filter((s) => s.label === 'anti-palindrome');
+  const keyTurns = turning.filter((p) => p.deep || anti.some((s) => p.t >= s.a && p.t <= s.b));
   // Cycles with nothing that dwells or turns get an anchor at their start.
   // Adjacent cyclic runs are one cycle seen with changing evidence: one anchor for them all,
   // typed by the longest of them.
@@ -131,8 +141,10 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
     if (group.length === 0) return;
     const main = group.reduce((x, y) => (y.b - y.a > x.b - x.a ? y : x));
     const period = main.period ?? group.find((x) => x.period)?.period;
-    if (period) {
-      const region: Span = { ...main, a: group[0]!.a, b: group[group.length - 1]!.b, period };
+    const region: Span = { ...main, a: group[0]!.a, b: group[group.length - 1]!.b, period };
+    // A cycle that turns back at its states has them already (the turning points).
+    const turns = keyTurns.filter((p) => p.t >= region.a && p.t <= region.b).length;
+    if (period && turns < 2) {
       anchors.push({ t: anchorPhase(m, region), a: region.a, b: region.b, period, antiPhase: main.label === 'anti-phase-cycle' });
     }
     group = [];
@@ -147,15 +159,17 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
     .filter((s) => s.period !== undefined && (s.label.endsWith('cycle') || turning.filter((p) => p.t >= s.a && p.t <= s.b).length >= 2))
     .map((s) => ({ a: s.a, b: s.b, period: s.period! }));
   const graph = buildMotionGraph({
-    m, still, turning, anchors, periodic, symDist, clusterDist, proximity: tau, valley: VALLEY, leaveMin,
+    m, still, turning: keyTurns, anchors, periodic, symDist, clusterDist, proximity: tau, valley: VALLEY, leaveMin,
     mergeFrames: sec(0.1), symmetric, frameOf,
   });
   if (input.rootXZ && input.heading) addMoves(graph, input, offset);
-  const graphSpans = graphMotifs(graph, offset, step);
+  const graphSpans = graphMotifs(graph, m, offset, step);
+  // The labels say what the graph says: a path run both ways is a palindrome's.
+  const agreed = agreeWithGraph(family, graph, n, (f) => Math.round((f - offset) / step), minRidge, tau);
 
-  const spans = [...family, ...plain, ...graphSpans].sort((a, b) => a.a - b.a || a.b - b.b || a.label.localeCompare(b.label));
+  const spans = [...agreed, ...plain, ...graphSpans].sort((a, b) => a.a - b.a || a.b - b.b || a.label.localeCompare(b.label));
   const motifs: Motif[] = spans.map((s) => {
-    const mo: Motif = { label: s.label, from: frameOf(s.a), to: frameOf(s.b) };
+    const mo: Motif = { label: s.label, from: frameOf(s.a), to: frameOf(s.b), score: brightness(s.evidence ?? tau, tau) };
     if (s.period !== undefined && (PERIODIC.has(s.label) || s.label === 'path-repetition')) mo.period_s = round3(s.period / fps);
     return mo;
   });
@@ -164,7 +178,7 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   return { motifs, classification, graph, ridges, turning: turningOut, rowFrame: frameOf, thresholds: th };
 }
 
-/** Each traversal's root displacement in the body frame at its start (MATH.md §9). */
+/** Each traversal's root displacement in the body frame at its start (docs/motion-graphs.md §6.8). */
 function addMoves(graph: MotionGraph, input: MotionInput, offset: number): void {
   const xz = input.rootXZ!;
   const hd = input.heading!;
@@ -195,22 +209,27 @@ export function analyzeMotion(input: MotionInput, options?: Partial<GraphThresho
 }
 
 /**
- * Where to anchor a cycle. Any phase would do for a plain cycle (its start); an anti-phase
- * cycle is anchored at the phase whose mirror comes back most clearly half a period later
- * (smallest ratio D* : D there), so that A and A* are found even when the mirror relation is weak.
+ * Where to anchor a cycle. A plain cycle is anchored at the phase of its first period that
+ * returns most closely a period later; an anti-phase cycle at the phase whose mirror comes back most clearly half a period later
+ * against the pose itself — the largest D − D* there: far from the pose (an asymmetric A, well
+ * off the symmetry axis) yet close to its mirror — so that A and A* are found even when the
+ * mirror relation is weak, and never at the mildest phase, which a real walker may pass within
+ * θ_s of symmetric.
  */
 function anchorPhase(m: Matrices, s: Span): number {
-  if (s.label !== 'anti-phase-cycle' || !s.period) return s.a;
+  if (!s.period) return s.a;
   const { D, Dstar, n } = m;
   const P = s.period;
   let best = s.a;
-  let bestRatio = Infinity;
+  let bestScore = -Infinity;
+  const anti = s.label === 'anti-phase-cycle';
   for (let i = s.a; i < Math.min(s.b, s.a + P); i++) {
-    for (let j = Math.ceil(i + 0.3 * P); j <= Math.min(n - 1, s.b, Math.floor(i + 0.7 * P)); j++) {
-      const d = D[i * n + j]!;
-      if (d <= 0) continue;
-      const r = Dstar[i * n + j]! / d;
-      if (r < bestRatio) { bestRatio = r; best = i; }
+    // Anti-phase: the mirror half a period on, against the pose itself (largest D − D*). Plain
+    // cycle: the clearest return a period on (a real take may start before the cycle settles).
+    const [lo, hi] = anti ? [0.3, 0.7] : [0.7, 1.3];
+    for (let j = Math.ceil(i + lo * P); j <= Math.min(n - 1, s.b, Math.floor(i + hi * P)); j++) {
+      const score = anti ? D[i * n + j]! - Dstar[i * n + j]! : -D[i * n + j]!;
+      if (score > bestScore) { bestScore = score; best = i; }
     }
   }
   return best;
@@ -225,8 +244,8 @@ function round3(x: number): number {
  * repetition (a loop xx); one that ends in the mirror of where it began, a reflected state
  * repetition (A → A*). Spans are converted back to rows for merging.
  */
-function graphMotifs(graph: MotionGraph, offset: number, step: number): Span[] {
-  const row = (f: number) => Math.round((f - offset) / step);
+function graphMotifs(graph: MotionGraph, m: Matrices, offset: number, step: number): Span[] {
+  const row = (f: number) => Math.min(m.n - 1, Math.max(0, Math.round((f - offset) / step)));
   const byId = new Map(graph.nodes.map((nd) => [nd.id, nd]));
   const out: Span[] = [];
   for (const e of graph.edges) {
@@ -235,7 +254,13 @@ function graphMotifs(graph: MotionGraph, offset: number, step: number): Span[] {
     if (e.from === e.to) label = 'state-repetition';
     else if (from.mirrorOf === e.to) label = 'reflected-state-repetition';
     if (!label) continue;
-    for (const s of e.spans) out.push({ label, a: row(s.from), b: row(s.to) });
+    // The evidence: how close the traversal's end comes to its start (D), or to its mirror (D*).
+    const M = label === 'state-repetition' ? m.D : m.Dstar;
+    for (const s of e.spans) {
+      const a = row(s.from);
+      const b = row(s.to);
+      out.push({ label, a, b, evidence: M[a * m.n + b]! });
+    }
   }
   return mergeSpans(out, 0);
 }

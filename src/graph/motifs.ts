@@ -13,7 +13,23 @@ import type { MotifLabel, Ridge } from './types';
 import type { Matrices, TurningPoint } from './signals';
 import { median as medianOf } from '../similarity/sensitivity';
 
-export interface Span { label: MotifLabel; a: number; b: number; period?: number /* frames */ }
+export interface Span {
+  label: MotifLabel;
+  a: number;
+  b: number;
+  /** Frames. */
+  period?: number;
+  /** Distance of the evidence (a line's mean D or D*, a dwell's spread), for the score. */
+  evidence?: number;
+}
+
+/**
+ * The brightness of a signal at distance d in the plot drawn at the proximity τ = d(θ½):
+ * Z = exp(−β d) with β = ln 2 / τ, so 1 for an exact match and ½ at the proximity limit.
+ */
+export function brightness(d: number, tau: number): number {
+  return Math.round(1000 * Math.pow(2, -Math.max(0, d) / tau)) / 1000;
+}
 
 const FAMILY: ReadonlySet<MotifLabel> = new Set<MotifLabel>([
   'symmetric-cycle', 'asymmetric-cycle', 'symmetric-palindrome', 'asymmetric-palindrome',
@@ -34,6 +50,10 @@ export interface FamilyInput {
   gap: number;
   /** Drop runs shorter than this many frames. */
   minRun: number;
+  /** Stillness spans [a, b]: dwells that may belong to a cycle (a stance between moves). */
+  still: [number, number][];
+  /** Two states closer than this are one (the cluster tolerance). */
+  sameState: number;
 }
 
 /** Smallest lag of the parallel ridges of the given colours covering each frame (∞ if none). */
@@ -50,16 +70,44 @@ function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['c
   return lag;
 }
 
-/** How many turning points of a kind have frame i within their retraced stretch. */
-function reversalCount(n: number, tps: TurningPoint[], mirrored: boolean): Uint16Array {
+/**
+ * What a run was read from, as a distance: the mean error of its turning points (palindromes:
+ * how closely the path retraces itself, or its mirror), else the depth of the parallel lines
+ * covering it (cycles: how closely the path repeats).
+ */
+function runEvidence(f: FamilyInput, a: number, b: number, code: Fam): number {
+  const tps = f.turning.filter((p) => p.t >= a && p.t <= b && (code === Fam.AntiPalindrome || !p.mirrored));
+  if (code !== Fam.Cycle && tps.length) return median(tps.map((p) => p.error))!;
+  const depths: number[] = [];
+  for (const r of f.ridges) {
+    if (r.kind !== 'parallel' || r.i0 > b || r.j1 < a) continue;
+    depths.push(r.depth);
+  }
+  return median(depths) ?? f.tau;
+}
+
+/** How many of the turning points have frame i within their retraced stretch. */
+function reversalCount(n: number, tps: TurningPoint[]): Uint16Array {
   const c = new Uint16Array(n);
   for (const p of tps) {
-    if (p.mirrored !== mirrored) continue;
     const a = Math.max(0, p.t - p.reach);
     const b = Math.min(n - 1, p.t + p.reach);
     for (let i = a; i <= b; i++) c[i]!++;
   }
   return c;
+}
+
+/**
+ * An anti-palindromic cycle turns at A and at A* and passes through X̄ between them: half its
+ * turning points are mirrored. A palindrome with a stray mirrored one is still a palindrome.
+ */
+const ANTI_PALINDROME_SHARE = 1 / 3;
+/** The turning points a frame's kind of reversal is judged from: two turns and two passes. */
+const NEAREST_TURNS = 3;
+
+function mirroredShare(tps: TurningPoint[], a: number, b: number): number {
+  const inside = tps.filter((p) => p.t >= a && p.t <= b);
+  return inside.length ? inside.filter((p) => p.mirrored).length / inside.length : 0;
 }
 
 /** Median of the finite values; undefined when there are none (no ridge, no period). */
@@ -105,16 +153,42 @@ export function familyMotifs(f: FamilyInput): Span[] {
   const { n } = f.m;
   const red = parallelCover(n, f.ridges, new Set(['red', 'white']));
   const cyan = parallelCover(n, f.ridges, new Set(['cyan']));
-  const rev = reversalCount(n, f.turning, false);
-  const mrev = reversalCount(n, f.turning, true);
+  const ordinary = f.turning.filter((p) => !p.mirrored);
+  const mirrored = f.turning.filter((p) => p.mirrored);
+  const rev = reversalCount(n, ordinary);
+  const mrev = reversalCount(n, mirrored);
+  const deep = reversalCount(n, mirrored.filter((p) => p.deep));
+  // 1. Per frame: reversals (a deep pass, or recurring ones), else a repeated path, else a
+  // single reversal.
   const code = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
-    if (mrev[i]! >= 1) c = Fam.AntiPalindrome;
-    else if (rev[i]! >= 2) c = Fam.Palindrome;
+    // A shallow pass alone is no reversal: a walker passes as near symmetric (its hips swing
+    // as sines, nearly time-symmetric); it is one between turns at A and A*.
+    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) c = Fam.Palindrome;
     else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
     else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
+  }
+  // A single reversal beside recurring ones belongs to them (the crosshatch goes on to the
+  // clip's last turn), not to the cycle its parallel lines also show.
+  const turns = (i: number) => rev[i]! + deep[i]! >= 1;
+  for (let i = 1; i < n; i++) if (code[i] === Fam.Cycle && turns(i) && code[i - 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
+  for (let i = n - 2; i >= 0; i--) if (code[i] === Fam.Cycle && turns(i) && code[i + 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
+  extendOverDwells(f, code);
+  // 2. Reversals are anti-palindromic where turns at A and A* alternate with mirrored passes
+  // through X̄ (the red and the cyan crosshatch 180° out of phase, thesis Fig. 66): a frame is,
+  // when a quarter of the turning points nearest to it in its run are mirrored — judged
+  // locally, so that squats beside a jog in one take stay symmetric palindromes. Elsewhere only
+  // the stretches of clear passes are (the side kicks' turn).
+  for (const r of runs(code, f.gap)) {
+    if (r.code !== Fam.Palindrome) continue;
+    const tps = f.turning.filter((p) => p.t >= r.a && p.t <= r.b);
+    for (let i = r.a; i <= r.b; i++) {
+      const near = tps.slice().sort((x, y) => Math.abs(x.t - i) - Math.abs(y.t - i)).slice(0, NEAREST_TURNS);
+      const share = near.length ? near.filter((p) => p.mirrored).length / near.length : 0;
+      if (share >= ANTI_PALINDROME_SHARE || deep[i]! >= 1) code[i] = Fam.AntiPalindrome;
+    }
   }
   const out: Span[] = [];
   for (const r of runs(code, f.gap)) {
@@ -141,9 +215,42 @@ export function familyMotifs(f: FamilyInput): Span[] {
     // A mirrored half period without a full one in view (a clip under one cycle long).
     if ((label === 'anti-phase-cycle' || label === 'anti-palindrome') && period === undefined && half !== undefined) period = 2 * half;
     if (period === undefined) period = reversalPeriod(f.turning, r.a, r.b);
-    out.push(period === undefined ? { label, a: r.a, b: r.b } : { label, a: r.a, b: r.b, period });
+    const span: Span = { label, a: r.a, b: r.b, evidence: runEvidence(f, r.a, r.b, r.code as Fam) };
+    if (period !== undefined) span.period = period;
+    out.push(span);
   }
   return out;
+}
+
+/**
+ * A cycle whose phrase starts or ends in a dwell (a karate stance before the first move, after
+ * the last) covers that dwell too: the still state is one of the cycle's, the path repeats from
+ * it; so does a run of reversals that sets out from its standing state (toe touches).  Parallel ridges inside a flat block of similar poses are fragments (the row minima
+ * wander), so the ridge coverage alone stops short of the block's ends.
+ */
+function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
+  const { D, n } = f.m;
+  // The dwell ends (or starts) at most one move away from the run: half a second.
+  const reach = Math.round(f.gap * 2.5);
+  for (const r of runs(code, f.gap)) {
+    if (r.code !== Fam.Cycle && r.code !== Fam.Palindrome) continue;
+    // Does the cycle come back to the still state (its middle frame t) outside the dwell?
+    const step = Math.max(1, Math.floor((r.b - r.a) / 400));
+    const recurs = (t: number, a: number, b: number) => {
+      for (let u = r.a; u <= r.b; u += step) if ((u < a || u > b) && D[t * n + u]! <= f.sameState) return true;
+      return false;
+    };
+    let lo = r.a;
+    let hi = r.b;
+    // Dwells one after another (a stance read as several still spans) extend the run in turn.
+    for (const [a, b] of f.still) {
+      if (b >= hi && a <= hi + reach && a > lo && recurs((a + b) >> 1, a, b)) hi = b;
+    }
+    for (const [a, b] of [...f.still].reverse()) {
+      if (a <= lo && b >= lo - reach && b < hi && recurs((a + b) >> 1, a, b)) lo = a;
+    }
+    for (let i = lo; i <= hi; i++) if (code[i] === Fam.None) code[i] = r.code;
+  }
 }
 
 /** median_i M(i, i+k) over rows i in [a, b − k], at most ~200 rows. */
@@ -155,7 +262,7 @@ function lagProfileAt(M: Float32Array, n: number, a: number, b: number, k: numbe
 }
 
 /**
- * The period of a run from its lag profile r(k) = median_i D(i, i+k) (MATH.md §10): the
+ * The period of a run from its lag profile r(k) = median_i D(i, i+k) (docs/motion-graphs.md §3): the
  * first deep minimum after the identity lobe (under half of the profile's peak so far),
  * looked for up to 1.6 × the ridges' lag `hint`, refined to a fraction of a frame by a
  * parabola through the minimum and its neighbours.
@@ -180,7 +287,7 @@ export function lagPeriod(m: Matrices, a: number, b: number, hint: number): numb
 }
 
 /**
- * Anti-phase test on the lag profiles of a run (MATH.md §10): r(k) = median_i D(i, i+k) and
+ * Anti-phase test on the lag profiles of a run (docs/motion-graphs.md §3): r(k) = median_i D(i, i+k) and
  * r*(k) the same of D*. In anti-phase motion the mirrored path comes back half a period on:
  * r* dips near P/2 to well under r there (cyan stripes between the red), and well under its
  * own level elsewhere. A limp breaks this; a symmetric cycle has r* ≈ r.
@@ -220,7 +327,10 @@ function reversalPeriod(tps: TurningPoint[], a: number, b: number): number | und
   return 2 * median(gaps)!;
 }
 
-/** Union of intervals, merged when overlapping or within `gap`; keeps the median period. */
+/**
+ * Union of intervals, merged when overlapping or within `gap`; keeps the median period and
+ * the length-weighted mean evidence.
+ */
 export function mergeSpans(spans: Span[], gap: number): Span[] {
   const byLabel = new Map<MotifLabel, Span[]>();
   for (const s of spans) {
@@ -232,10 +342,21 @@ export function mergeSpans(spans: Span[], gap: number): Span[] {
     list.sort((x, y) => x.a - y.a);
     let cur: Span | null = null;
     let periods: number[] = [];
+    let ev = 0;
+    let w = 0;
     const flush = () => {
       if (!cur) return;
       const p = median(periods);
-      out.push(p === undefined ? { label, a: cur.a, b: cur.b } : { label, a: cur.a, b: cur.b, period: p });
+      const o: Span = { label, a: cur.a, b: cur.b };
+      if (p !== undefined) o.period = p;
+      if (w > 0) o.evidence = ev / w;
+      out.push(o);
+    };
+    const add = (s: Span) => {
+      if (s.evidence === undefined) return;
+      const len = s.b - s.a + 1;
+      ev += s.evidence * len;
+      w += len;
     };
     for (const s of list) {
       if (cur && s.a <= cur.b + gap) {
@@ -245,7 +366,10 @@ export function mergeSpans(spans: Span[], gap: number): Span[] {
         flush();
         cur = { label, a: s.a, b: s.b };
         periods = s.period !== undefined ? [s.period] : [];
+        ev = 0;
+        w = 0;
       }
+      add(s);
     }
     flush();
   }
@@ -254,29 +378,40 @@ export function mergeSpans(spans: Span[], gap: number): Span[] {
 
 /** Plain-Z motifs read directly from ridges, turning points, stillness and symmetric runs. */
 export function plainMotifs(input: {
-  n: number; ridges: Ridge[]; turning: TurningPoint[]; still: [number, number][];
+  m: Matrices; ridges: Ridge[]; turning: TurningPoint[]; still: [number, number][];
   symmetric: Uint8Array; minRun: number; gap: number; reversalContrast: number;
 }): Span[] {
-  const { n } = input;
+  const { D, Dstar, n } = input.m;
   const spans: Span[] = [];
-  for (const [a, b] of input.still) spans.push({ label: 'stillness', a, b });
+  // Stillness: the spread of the dwell, its largest D from the middle pose.
+  for (const [a, b] of input.still) {
+    const t = (a + b) >> 1;
+    let spread = 0;
+    for (let i = a; i <= b; i++) spread = Math.max(spread, D[t * n + i]!);
+    spans.push({ label: 'stillness', a, b, evidence: spread });
+  }
   for (const r of input.ridges) {
     if (r.colour === 'cyan') continue;
-    if (r.kind === 'parallel') spans.push({ label: 'path-repetition', a: r.i0, b: Math.min(n - 1, r.j1), period: r.lag });
-    else if (r.contrast <= input.reversalContrast) spans.push({ label: 'path-reversal', a: r.i0, b: Math.min(n - 1, r.j0) });
+    if (r.kind === 'parallel') spans.push({ label: 'path-repetition', a: r.i0, b: Math.min(n - 1, r.j1), period: r.lag, evidence: r.depth });
+    else if (r.contrast <= input.reversalContrast) spans.push({ label: 'path-reversal', a: r.i0, b: Math.min(n - 1, r.j0), evidence: r.depth });
   }
   for (const p of input.turning) {
     if (p.mirrored) continue;
-    spans.push({ label: 'path-reversal', a: Math.max(0, p.t - p.reach), b: Math.min(n - 1, p.t + p.reach) });
+    spans.push({ label: 'path-reversal', a: Math.max(0, p.t - p.reach), b: Math.min(n - 1, p.t + p.reach), evidence: p.error });
   }
-  // Symmetric path: a run of symmetric poses (the white identity axis).
+  // Symmetric path: a run of symmetric poses (the white identity axis), as white as its
+  // median D*_ii.
   const sym = input.symmetric;
   let i = 0;
   while (i < n) {
     if (!sym[i]) { i++; continue; }
     let b = i;
     while (b + 1 < n && (sym[b + 1] || (b + 2 < n && sym[b + 2]))) b++;
-    if (b - i + 1 >= input.minRun) spans.push({ label: 'symmetric-path', a: i, b });
+    if (b - i + 1 >= input.minRun) {
+      const self: number[] = [];
+      for (let k = i; k <= b; k++) self.push(Dstar[k * n + k]!);
+      spans.push({ label: 'symmetric-path', a: i, b, evidence: median(self) });
+    }
     i = b + 1;
   }
   return mergeSpans(spans, input.gap);

@@ -1,5 +1,5 @@
 /**
- * The motion graph (MATH.md §8, §10; thesis 3.2, 3.5, 3.6.2): nodes are configuration states
+ * The motion graph (docs/motion-graphs.md §6; thesis 3.2, 3.5, 3.6.2): nodes are configuration states
  * where the path dwells, turns back or returns; edges are the paths between consecutive
  * visits, clustered by path similarity. Mirror pairs A / A* are found through D*, symmetric
  * states through D*_ii; a path matching another's reverse makes one reversible edge, one
@@ -8,6 +8,7 @@
  */
 import type { EdgeSpan, GraphEdge, GraphNode, MotionGraph } from './types';
 import type { Matrices, TurningPoint } from './signals';
+import { brightness } from './motifs';
 
 export type VisitKind = 'still' | 'turn' | 'anchor' | 'return' | 'start' | 'end';
 
@@ -19,6 +20,8 @@ interface Visit {
   b: number;
   kind: VisitKind;
   node: number;
+  /** A mirrored turning point: the path passes through symmetry here (anti-palindrome). */
+  pass?: boolean;
 }
 
 export interface CycleAnchor {
@@ -57,6 +60,14 @@ export interface GraphInput {
 const RANK: Record<VisitKind, number> = { still: 5, turn: 4, anchor: 3, start: 2, return: 1, end: 0 };
 
 const PATH_SAMPLES = 20;
+/** A state's drift is followed from its last few visits. */
+const RECENT_VISITS = 3;
+/**
+ * A repeated turn comes back within 1.5 × the cluster tolerance (in angle; 2.25 in distance)
+ * of its last visits: on the real exercise trials the returns of one turn sit 3–11° from the
+ * last, different turns ≥ 20° apart (docs/motion-graphs.md §4.5).
+ */
+const DRIFT = 2.25;
 /**
  * A mirror relation (A, A*): D* within the proximity θ½ and below D (the state looks more
  * like the other's mirror than like the other: cyan, not white), or D* within twice that
@@ -77,8 +88,8 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   let visits: Visit[] = [];
   const inStill = new Int32Array(n).fill(-1);
   g.still.forEach(([a, b], k) => { for (let i = a; i <= b; i++) inStill[i] = k; });
-  for (const [a, b] of g.still) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
-  for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1 });
+  for (const [a, b] of heldDwells(m, g.still, g.mergeFrames, g.clusterDist)) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
+  for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1, pass: p.mirrored });
   if (inStill[0]! < 0) visits.push({ t: 0, a: 0, b: 0, kind: 'start', node: -1 });
   if (inStill[n - 1]! < 0) visits.push({ t: n - 1, a: n - 1, b: n - 1, kind: 'end', node: -1 });
   for (const c of g.anchors) if (inStill[c.t]! < 0) visits.push({ t: c.t, a: c.t, b: c.t, kind: 'anchor', node: -1 });
@@ -93,22 +104,38 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   const inCycle = (t: number) => g.periodic.some((c) => t >= c.a - c.period && t <= c.b + c.period);
   visits = visits.filter((v) => !((v.kind === 'start' || v.kind === 'end') && inCycle(v.t)));
   visits = dedupe(visits.concat(extra.filter((v) => inStill[v.t]! < 0)), g.mergeFrames);
+  visits = oneDwell(m, visits, DRIFT * g.clusterDist, g.clusterDist);
 
-  // 3. Cluster visits into states by D (complete linkage, in time order).
+  // 3. Cluster visits into states by D, in time order. A real subject's returns drift (the
+  // knee comes up a little higher each time): a visit joins the state of its nearest recent
+  // visit within the tolerance, and stays within twice the tolerance (in angle) of all the
+  // state's visits, so that drift is followed but two states never chain into one.
+  // Drift is followed only between visits of one kind on the same side of the symmetry axis
+  // (the returns of a repeated turn or stance; a symmetric pass, or landing, and the stance it
+  // leaves from or settles into are different states however close).
   const clusters: number[][] = [];
   for (let k = 0; k < visits.length; k++) {
     const v = visits[k]!;
     let best = -1;
     let bestD = Infinity;
     for (let c = 0; c < clusters.length; c++) {
+      const ks = clusters[c]!;
       let worst = 0;
-      let sum = 0;
-      for (const u of clusters[c]!) {
+      for (const u of ks) worst = Math.max(worst, D[v.t * n + visits[u]!.t]!);
+      let near = Infinity;
+      let nearest = ks[ks.length - 1]!;
+      for (const u of ks.slice(-RECENT_VISITS)) {
+        // Two turns in a row with a path between them are its two ends, never one state.
+        if (u === k - 1 && v.kind === 'turn' && visits[u]!.kind === 'turn' && departs(D, n, visits[u]!, v, DRIFT * g.clusterDist)) continue;
         const d = D[v.t * n + visits[u]!.t]!;
-        if (d > worst) worst = d;
-        sum += d;
+        if (d < near) { near = d; nearest = u; }
       }
-      if (worst <= g.clusterDist && sum / clusters[c]!.length < bestD) { bestD = sum / clusters[c]!.length; best = c; }
+      const w = visits[nearest]!;
+      const first = visits[ks[0]!]!;
+      const alike = v.pass || w.pass ? v.pass === w.pass : sameSide(m, v.t, w.t, g.clusterDist) && sameSide(m, v.t, first.t, g.clusterDist);
+      const drift = (v.kind === 'turn' || v.kind === 'still') && ks.every((u) => visits[u]!.kind === v.kind) && alike && worst <= 4 * g.clusterDist;
+      const joins = worst <= g.clusterDist || (drift && near <= DRIFT * g.clusterDist);
+      if (joins && near < bestD) { bestD = near; best = c; }
     }
     if (best < 0) { best = clusters.length; clusters.push([]); }
     clusters[best]!.push(k);
@@ -154,9 +181,12 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
   for (const v of visits) v.node = nodeOfCluster[v.node]!;
   visits = visits.filter((v) => v.node >= 0);
   const medoid = members.map((vs) => medoidOf(D, n, vs.map((v) => v.t)));
+  // A state is symmetric when its poses are, or when the path passes through symmetry there
+  // (mostly mirrored turning points: the thesis's X̄ of an anti-palindrome, 3.4.8).
   const symmetric = medoid.map((t, k) => {
     const vals = members[k]!.map((v) => Dstar[v.t * n + v.t]!).sort((a, b) => a - b);
-    return vals[vals.length >> 1]! <= g.symDist || Dstar[t * n + t]! <= g.symDist;
+    const passes = members[k]!.filter((v) => v.pass).length;
+    return vals[vals.length >> 1]! <= g.symDist || Dstar[t * n + t]! <= g.symDist || passes >= 0.5 * members[k]!.length;
   });
   const N = members.length;
   const mirror = new Int32Array(N).fill(-1);
@@ -201,7 +231,10 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
 
   // 6. Edges: paths between the same two states that follow the same route, forwards or
   // backwards (reversible).
-  interface Edge { from: number; to: number; spans: { p: PathSpan; backward: boolean }[]; reversible: boolean }
+  interface Edge { from: number; to: number; spans: { p: PathSpan; backward: boolean; dist: number }[]; reversible: boolean }
+  // Traversals of one route by a real subject differ as its returns to one state do (measured
+  // on the exercise trials: repeats 4–11°, reversals 5–11°, as mean D along the alignment).
+  const pathTol = DRIFT * g.clusterDist;
   const edges: Edge[] = [];
   for (const p of paths) {
     let best: Edge | null = null;
@@ -213,7 +246,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       const refFwd = ref.backward ? reverse(ref.p.samples) : ref.p.samples;
       if (e.from === p.from && e.to === p.to) {
         const d = pathDistance(D, n, refFwd, p.samples);
-        if (d <= g.clusterDist && d < bestD) { bestD = d; best = e; bestBackward = false; }
+        if (d <= pathTol && d < bestD) { bestD = d; best = e; bestBackward = false; }
       }
       if (e.from === p.to && e.to === p.from) {
         const d = pathDistance(D, n, refFwd, reverse(p.samples));
@@ -221,14 +254,14 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
         // better explanation wins.
         const mirrorable = mirrorNode(e.from) === p.from && mirrorNode(e.to) === p.to;
         const dm = mirrorable ? pathDistance(Dstar, n, refFwd, p.samples) : Infinity;
-        if ((turns[p.from]! || turns[p.to]!) && d <= g.clusterDist && d < bestD && d < dm) { bestD = d; best = e; bestBackward = true; }
+        if ((turns[p.from]! || turns[p.to]!) && d <= pathTol && d < bestD && d < dm) { bestD = d; best = e; bestBackward = true; }
       }
     }
     if (best) {
-      best.spans.push({ p, backward: bestBackward });
+      best.spans.push({ p, backward: bestBackward, dist: bestD });
       if (bestBackward && best.from !== best.to) best.reversible = true;
     } else {
-      edges.push({ from: p.from, to: p.to, spans: [{ p, backward: false }], reversible: false });
+      edges.push({ from: p.from, to: p.to, spans: [{ p, backward: false, dist: 0 }], reversible: false });
     }
   }
 
@@ -263,6 +296,47 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
     }
     if (best >= 0) { edgeMirror[x] = best; edgeMirror[best] = x; }
   }
+  // Whole paths pair as mirrors even where their end states were not found to (a real subject's
+  // stances on the two sides are a little different; the kicks from them mirror each other
+  // more closely): a path whose traversal is close under D* to another's is its mirror, and
+  // their asymmetric ends become mirror pairs. A symmetric end is its own mirror.
+  const endsMirror = (a: number, b: number) => (symmetric[a]! || symmetric[b]!)
+    ? a === b && symmetric[a]!
+    : a !== b && (mirror[a] === b || (mirror[a]! < 0 && mirror[b]! < 0));
+  for (let x = 0; x < edges.length; x++) {
+    if (edgeMirror[x]! >= 0 || edgeSym[x]) continue;
+    const e = edges[x]!;
+    let best = -1;
+    let bestD = Infinity;
+    let bestFlip = false;
+    for (let y = x + 1; y < edges.length; y++) {
+      if (edgeMirror[y]! >= 0 || edgeSym[y]) continue;
+      const f = edges[y]!;
+      for (const flip of [false, true]) {
+        if (flip && !(e.reversible || f.reversible)) continue;
+        const [ff, ft] = flip ? [f.to, f.from] : [f.from, f.to];
+        if (!endsMirror(e.from, ff) || !endsMirror(e.to, ft)) continue;
+        const ref = orient(e.spans[0]!);
+        const other = flip ? reverse(orient(f.spans[0]!)) : orient(f.spans[0]!);
+        const d = pathDistance(Dstar, n, ref, other);
+        if (d <= 2 * g.proximity && d < MIRROR_PATH * pathDistance(D, n, ref, other) && d < bestD) { bestD = d; best = y; bestFlip = flip; }
+      }
+    }
+    if (best < 0) continue;
+    edgeMirror[x] = best;
+    edgeMirror[best] = x;
+    const f = edges[best]!;
+    const [ff, ft] = bestFlip ? [f.to, f.from] : [f.from, f.to];
+    for (const [a, b] of [[e.from, ff], [e.to, ft]] as const) {
+      if (!symmetric[a]! && a !== b && mirror[a]! < 0 && mirror[b]! < 0) { mirror[a] = b; mirror[b] = a; }
+    }
+  }
+  // The mirror of a path run both ways is run both ways (W commutes with reversing time): a
+  // short take may show xa once and (xa)* back and forth, the thesis draws both double-headed.
+  for (let x = 0; x < edges.length; x++) {
+    const y = edgeMirror[x]!;
+    if (y >= 0 && edges[y]!.reversible && edges[x]!.from !== edges[x]!.to) edges[x]!.reversible = true;
+  }
 
   // 8. Names in the thesis's notation and node layout in the composite basis.
   const order = members.map((vs, k) => ({ k, first: Math.min(...vs.map((v) => v.t)) })).sort((a, b) => a.first - b.first);
@@ -284,6 +358,7 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       mirrorOf: mirror[k]! >= 0 ? nodeId(mirror[k]!) : null,
       frames: vs.map((v) => g.frameOf(v.t)),
       dwell: vs.map((v) => [g.frameOf(v.a), g.frameOf(v.b)] as [number, number]),
+      score: brightness(vs.reduce((acc, v) => acc + D[v.t * n + medoid[k]!]!, 0) / vs.length, g.proximity),
       x: layout.x[k]!,
       y: layout.y[k]!,
     };
@@ -331,6 +406,8 @@ export function buildMotionGraph(g: GraphInput): MotionGraph {
       mirrorOf: edgeMirror[k]! >= 0 ? edgeId(edgeMirror[k]!) : null,
       symmetric: edgeSym[k]!,
       spans,
+      // The first traversal is the route itself; the others' distances to it.
+      score: e.spans.length > 1 ? brightness(e.spans.slice(1).reduce((acc, x) => acc + x.dist, 0) / (e.spans.length - 1), g.proximity) : 1,
     };
   });
   return { nodes, edges: outEdges };
@@ -423,7 +500,10 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
         const v = M[seed + j]!;
         if (v < bestV) { bestV = v; best = j; }
       }
-      const ok = best >= 0 && (mirrored ? mirrorLike(bestV, D[seed + best]!, g.proximity) : bestV <= g.clusterDist)
+      // A plain cycle's returns drift as a repeated turn's do (arm circles growing); an
+      // anti-phase cycle's own returns stay tight, its mirror does the work.
+      const returnTol = c.antiPhase ? g.clusterDist : DRIFT * g.clusterDist;
+      const ok = best >= 0 && (mirrored ? mirrorLike(bestV, D[seed + best]!, g.proximity) : bestV <= returnTol)
         // A best match on the window's edge is the window (or the run) cutting a slope.
         && best !== j0 && best !== j1;
       // A missed visit ends the chain: stepping over it would join two paths into one.
@@ -433,6 +513,52 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
       P = 0.5 * P + 0.5 * observed;
       t = best;
     }
+  }
+  return out;
+}
+
+/**
+ * Two poses as far from the symmetry axis (their D*_tt as angles within `tol` as an angle):
+ * a symmetric landing and the stance it settles into are different states however close.
+ */
+function sameSide(m: Matrices, u: number, v: number, tol: number): boolean {
+  const ang = (d: number) => 2 * Math.acos(Math.min(1, Math.max(-1, 1 - d)));
+  return Math.abs(ang(m.Dstar[u * m.n + u]!) - ang(m.Dstar[v * m.n + v]!)) <= ang(tol);
+}
+
+/**
+ * A turn into a held pose (a twist that turns at its end and then holds there): consecutive
+ * visits between which the path never leaves the first one's state are one visit, the richer
+ * kind, its dwell the union.
+ */
+function oneDwell(m: Matrices, visits: Visit[], tol: number, sideTol: number): Visit[] {
+  const { D, n } = m;
+  const out: Visit[] = [];
+  for (const v of visits) {
+    const u = out[out.length - 1];
+    if (u && (u.kind === 'still' || v.kind === 'still') && !u.pass && !v.pass && sameSide(m, u.t, v.t, sideTol)
+      && D[u.t * n + v.t]! <= tol && !departs(D, n, u, v, tol)) {
+      const keep = RANK[v.kind] > RANK[u.kind] ? v : u;
+      out[out.length - 1] = { ...keep, a: Math.min(u.a, v.a), b: Math.max(u.b, v.b) };
+      continue;
+    }
+    out.push(v);
+  }
+  return out;
+}
+
+/**
+ * One held pose read as several still spans in a row (a stance that sways, a twist held at
+ * its end): spans that touch and stay within the drift tolerance are one dwell.
+ */
+function heldDwells(m: Matrices, still: [number, number][], gap: number, tol: number): [number, number][] {
+  const out: [number, number][] = [];
+  for (const [a, b] of still) {
+    const last = out[out.length - 1];
+    const u = last ? (last[0] + last[1]) >> 1 : -1;
+    const v = (a + b) >> 1;
+    if (last && a - last[1] <= gap + 1 && m.D[u * m.n + v]! <= tol && sameSide(m, u, v, tol)) last[1] = b;
+    else out.push([a, b]);
   }
   return out;
 }
@@ -475,6 +601,15 @@ function reverse(s: Int32Array): Int32Array {
   const o = new Int32Array(s.length);
   for (let k = 0; k < s.length; k++) o[k] = s[s.length - 1 - k]!;
   return o;
+}
+
+/**
+ * Distance between the traversals [a0, b0] and [a1, b1] (rows) of two paths, the second read
+ * backwards when `backward`: the measure paths are clustered and mirrored by (for reports).
+ */
+export function traversalDistance(M: Float32Array, n: number, a0: number, b0: number, a1: number, b1: number, backward = false): number {
+  const q = resample(a1, b1);
+  return pathDistance(M, n, resample(a0, b0), backward ? reverse(q) : q);
 }
 
 /**

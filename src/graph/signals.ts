@@ -1,5 +1,5 @@
 /**
- * Per-frame readings of the Z/Z* plot near its identity axis (MATH.md §4, §10):
+ * Per-frame readings of the Z/Z* plot near its identity axis (docs/motion-graphs.md §3, §4):
  * symmetric poses, stillness spans, and turning points from the anti-diagonal profiles
  * D(t−k, t+k) (palindromes) and D*(t−k, t+k) (anti-palindromes).
  *
@@ -56,90 +56,183 @@ export interface TurningPoint {
   mirrored: boolean;
   /** Number of anti-diagonal steps that retrace beyond the identity lobe. */
   score: number;
+  /**
+   * For a mirrored reversal: A and A* across the pass are far apart against the pass's own
+   * asymmetry (PASS_DEPTH) — a clear white patch on the axis. Always true for ordinary ones.
+   */
+  deep: boolean;
+  /** Mean of M(t−k, t+k) (D, or D* for a mirrored one) over the retracing steps. */
+  error: number;
+}
+
+export interface TurningOptions {
+  /** Proximity d(θ½): the anti-diagonal must stay within it (a light line). */
+  tau: number;
+  /** A step retraces when M(t−k, t+k) ≤ valley · max(D(t−k, t), D(t, t+k)). */
+  valley: number;
+  /** The path has left Ψ_t once it is this far from it (beyond the identity lobe). */
+  leaveMin: number;
+  /** Fewest retracing steps for a reversal. */
+  minSteps: number;
+  /** Of two reversals closer than this (rows), the stronger is kept. */
+  suppress: number;
+  /** A mirrored reversal's centre is a pose within this of symmetric (D*_tt ≤ symDist). */
+  symDist: number;
+  /** Steps in a row that may fail (sensor noise, a hesitation) before the line is taken to end. */
+  maxMisses: number;
+}
+
+/**
+ * A deep pass: across it, A and A* are 2.5 times (in angle; d ∝ θ², so 6.25 in distance)
+ * further apart than the pass is from symmetric. Measured on the real trials: a walker's
+ * mildest phase 1.7–2.1 times, the exercises' passes (twist, jog, knee raise) 2.9–3.5 times.
+ */
+const PASS_DEPTH = 6.25;
+/** A pass may be up to twice θ_s (in angle) from symmetric when it is deep. */
+const PASS_OFF_AXIS = 4;
+/**
+ * The floor holds along a mirrored line: pairs about the pass are no better mirrors than the
+ * pass itself. One under half D*_tt on the way out to the turning states (under a quarter
+ * anywhere, for a deep pass) is the anti-phase relation crossing the anti-diagonal — walking,
+ * in place or not, where the mirror comes back half a period on — not a reversal through the
+ * pass. Measured (docs/readings.md §3): a walker's pairs dip to 0.18–0.42 of D*_tt there, the
+ * exercises' passes read stay at 0.45 and above.
+ */
+const FLOOR_VETO = 0.5;
+const DEEP_FLOOR_VETO = 0.25;
+
+interface Retrace {
+  /** Retracing steps, the last one, and the mean of M over them. */
+  count: number;
+  last: number;
+  error: number;
+  deep: boolean;
+}
+
+const NO_RETRACE: Retrace = { count: 0, last: 0, error: 0, deep: false };
+
+/**
+ * Walks the anti-diagonal of M from t (pairs (t − k + half, t + k): centred on t, or on t + ½
+ * when half = 1). A step retraces when M(pair) − floor ≤ valley · (how far the path has left
+ * Ψ_t), once it has left by leaveMin. Retracing must run on from the identity lobe: a real turn
+ * is rounded (a hop, a loop of the hands), so the line may start a little away from the axis
+ * (a gap of at most twice the lobe's reach, and a line more than 2.5 times as long as the gap: a
+ * few retracing steps far out are the anti-diagonal crossing a parallel ridge, a path repeated
+ * and not reversed); once started, more than maxMisses failing steps in a row end it.
+ *
+ * `red` (mirrored reversals): where Z is light too the step is white — an ordinary reversal's,
+ * or a symmetric path's — and not counted; a counted step must be clearly cyan (the mirror at
+ * least twice as close as the pair itself). Conversely an ordinary step where the mirror
+ * explains the pair twice better is the anti-phase relation crossing the anti-diagonal.
+ */
+function retraceFrom(
+  m: Matrices, M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number, half: number,
+  o: TurningOptions,
+): Retrace {
+  const { D, Dstar, n } = m;
+  const row = t * n;
+  let count = 0;
+  let last = 0;
+  let misses = 0;
+  let gap = 0;
+  let kLeave = 0;
+  let deep = false;
+  let sum = 0;
+  let peak = 0;
+  let seenMin = Infinity;
+  let minToPeak = Infinity;
+  let farthest = 0;
+  for (let k = 1; k <= kmax; k++) {
+    const lo = t - k + half;
+    const hi = t + k;
+    if (lo < 0 || hi >= n) break;
+    const raw = M[lo * n + hi]!;
+    const a = raw - floor;
+    if (a > o.tau) break;
+    const left = Math.max(D[row + lo]!, D[row + hi]!);
+    if (floor > 0) {
+      seenMin = Math.min(seenMin, raw);
+      if (left >= peak) { peak = left; minToPeak = seenMin; }
+    }
+    if (left < o.leaveMin) continue;
+    if (kLeave === 0) kLeave = k;
+    if (red && red[lo * n + hi]! <= o.tau) continue;
+    const ownColour = red ? a <= 0.5 * red[lo * n + hi]! : a <= 2 * Dstar[lo * n + hi]!;
+    if (a > o.valley * left || !ownColour) {
+      if (count === 0) {
+        if (++gap > 2 * kLeave) break;
+      } else if (++misses > o.maxMisses) break;
+      continue;
+    }
+    misses = 0;
+    count++;
+    last = k;
+    sum += raw;
+    if (left > farthest) farthest = left;
+    if (red && red[lo * n + hi]! >= PASS_DEPTH * floor) deep = true;
+  }
+  // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
+  if (floor > 0.25 * o.symDist && (seenMin < DEEP_FLOOR_VETO * floor || (!deep && minToPeak < FLOOR_VETO * floor))) return NO_RETRACE;
+  if (count <= 2.5 * gap) return NO_RETRACE;
+  // A line stands out only where its surroundings are dark: the path must leave the proximity
+  // of the turning pose (small arm circles, all within θ½ of each other, show no reversal).
+  // (A pass is judged by its depth instead.)
+  if (!red && farthest < o.tau) return NO_RETRACE;
+  return { count, last, error: sum / count, deep };
 }
 
 /**
  * Turning points: frames t where the path comes back along the way it went
  * (Ψ(t−k) ≈ Ψ(t+k), a line perpendicular to the identity axis in Z) or along the mirror of
- * it (Ψ(t−k) ≈ W Ψ(t+k), perpendicular in Z*, through a symmetric pose at t).
+ * it (Ψ(t−k) ≈ W Ψ(t+k), perpendicular in Z*, through a symmetric pose at t). A reversal has
+ * at least minSteps retracing steps (stillness and plain motion have none), is the local
+ * maximum of that count, and is looked for from integer and half-integer centres (a reversal
+ * between two rows of a plot read at a lower rate than it was recorded).
  *
- * Along the anti-diagonal k = 1, 2, … while M(t−k, t+k) ≤ tau, a step counts as retracing
- * when the two states compared agree much better with each other than with Ψ_t
- * (M(t−k, t+k) ≤ valley · max(D(t−k, t), D(t, t+k))) and the path has left Ψ_t by at least
- * leaveMin. A reversal has at least minExtra such steps (stillness and plain motion have none).
- * A mirrored reversal is cyan only: steps where Z retraces too belong to an ordinary one.
+ * A real subject is never exactly symmetric: the pose it passes through keeps a small
+ * asymmetry A₀ (D*_tt > 0), and since Ψa·WΨb = Sa·Sb − Aa·Ab, every pair mirrored about t
+ * carries the same offset, D*(t−k, t+k) ≈ D*_tt + (what the mirror fails to retrace). The
+ * mirrored test therefore measures the excess over D*_tt (docs/motion-graphs.md §4.2). Its centre is a local minimum of D*_tt: a symmetric pose, or a deep pass up to
+ * twice θ_s (in angle) off the axis — a real subject may turn through 20° of asymmetry between
+ * knee raises 60° from it.
  */
-export function turningPoints(
-  m: Matrices, tau: number, valley: number, leaveMin: number, minExtra: number, suppress: number,
-): TurningPoint[] {
+export function turningPoints(m: Matrices, o: TurningOptions): TurningPoint[] {
   const { D, Dstar, n } = m;
-  /**
-   * Walks the anti-diagonal of M from t: returns the number of retracing steps and the last
-   * one. Retracing must run on from the identity lobe: the first step that has left Ψ_t
-   * without retracing ends it (a later dip is where the anti-diagonal crosses a parallel
-   * ridge — the path repeated, not reversed). `red` (for mirrored reversals): steps where Z
-   * retraces too are not counted (they are white, an ordinary reversal's).
-   */
-  const retraceFrom = (M: Float32Array, red: Float32Array | null, t: number, kmax: number, half: number): [number, number] => {
-    const row = t * n;
-    let count = 0;
-    let last = 0;
-    for (let k = 1; k <= kmax; k++) {
-      // Pairs (t − k + half, t + k): centred on t, or on t + ½ when half = 1.
-      const lo = t - k + half;
-      const hi = t + k;
-      if (lo < 0 || hi >= n) break;
-      const a = M[lo * n + hi]!;
-      if (a > tau) break;
-      const left = Math.max(D[row + lo]!, D[row + hi]!);
-      if (left < leaveMin) continue;
-      if (a > valley * left) break;
-      if (red && red[lo * n + hi]! <= tau) continue;
-      count++;
-      last = k;
-    }
-    return [count, last];
+  const best = (M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number): Retrace => {
+    const a = retraceFrom(m, M, red, floor, t, kmax, 0, o);
+    const b = retraceFrom(m, M, red, floor, t, kmax, 1, o);
+    return b.count > a.count ? b : a;
   };
-  // A reversal between two rows (the plot read at a lower rate than it was recorded) is
-  // found from the half-integer centre as well as from the integer one.
-  const retrace = (M: Float32Array, red: Float32Array | null, t: number, kmax: number): [number, number] => {
-    const a = retraceFrom(M, red, t, kmax, 0);
-    const b = retraceFrom(M, red, t, kmax, 1);
-    return b[0] > a[0] ? b : a;
-  };
-  const scoreR = new Float64Array(n);
-  const scoreM = new Float64Array(n);
-  const reachR = new Int32Array(n);
-  const reachM = new Int32Array(n);
+  const ordinary: Retrace[] = new Array(n).fill(NO_RETRACE);
+  const mirrored: Retrace[] = new Array(n).fill(NO_RETRACE);
   for (let t = 1; t < n - 1; t++) {
     const kmax = Math.min(t, n - 1 - t);
+    if (kmax < o.minSteps) continue;
+    ordinary[t] = best(D, null, 0, t, kmax);
     const row = t * n;
-    if (kmax < minExtra) continue;
-    const [cr, er] = retrace(D, null, t, kmax);
-    scoreR[t] = cr;
-    reachR[t] = er;
-    if (Dstar[row + t]! <= tau) {
-      const [cm, em] = retrace(Dstar, D, t, kmax);
-      scoreM[t] = cm;
-      reachM[t] = em;
+    const self = Dstar[row + t]!;
+    if (self <= PASS_OFF_AXIS * o.symDist && self <= Dstar[row - n + t - 1]! && self <= Dstar[row + n + t + 1]!) {
+      const r = best(Dstar, D, self, t, kmax);
+      if (self <= o.symDist || r.deep) mirrored[t] = r;
     }
   }
   const out: TurningPoint[] = [];
-  const pick = (score: Float64Array, reach: Int32Array, mirrored: boolean) => {
-    // Local maxima of the score within ±radius (a reversal's neighbours retrace a little too).
+  const pick = (rs: Retrace[], isMirrored: boolean) => {
+    // Local maxima of the count within ±radius (a reversal's neighbours retrace a little too).
     for (let t = 1; t < n - 1; t++) {
-      const s = score[t]!;
-      if (s < minExtra) continue;
-      const radius = Math.max(2, Math.min(suppress, reach[t]! >> 1));
-      let best = true;
-      for (let u = Math.max(1, t - radius); u <= Math.min(n - 2, t + radius) && best; u++) {
-        if (score[u]! > s || (score[u]! === s && u < t)) best = false;
+      const r = rs[t]!;
+      if (r.count < o.minSteps) continue;
+      const radius = Math.max(2, Math.min(o.suppress, r.last >> 1));
+      let top = true;
+      for (let u = Math.max(1, t - radius); u <= Math.min(n - 2, t + radius) && top; u++) {
+        const c = rs[u]!.count;
+        if (c > r.count || (c === r.count && u < t)) top = false;
       }
-      if (best) out.push({ t, reach: reach[t]!, mirrored, score: s });
+      if (top) out.push({ t, reach: r.last, mirrored: isMirrored, score: r.count, deep: !isMirrored || r.deep, error: r.error });
     }
   };
-  pick(scoreR, reachR, false);
-  pick(scoreM, reachM, true);
+  pick(ordinary, false);
+  pick(mirrored, true);
   out.sort((a, b) => a.t - b.t);
   return out;
 }

@@ -1,6 +1,6 @@
 /**
  * Shapes of the motion-graph analysis: motifs (chapter 3.2–3.4), the whole-clip
- * classification and the motion graph (MATH.md §8). Plain data, JSON-ready: the CLI writes it
+ * classification and the motion graph (docs/motion-graphs.md). Plain data, JSON-ready: the CLI writes it
  * as is, the page draws it. Frame numbers are 1-based file frames (frameOffset + index·step).
  */
 
@@ -29,6 +29,12 @@ export interface Motif {
   to: number;
   /** Period of a cyclic or palindromic motif, seconds. */
   period_s?: number;
+  /**
+   * How strongly the plot shows it, in (0, 1]: the brightness, at the proximity θ½, of the
+   * signal it was read from — Z = 2^(−d/d(θ½)) of the line's, stillness's or pass's distance d
+   * (docs/motion-graphs.md §8). 1 is exact; ½ is a line at the proximity limit.
+   */
+  score: number;
 }
 
 export interface Classification {
@@ -56,6 +62,8 @@ export interface GraphNode {
   y: number;
   /** Added by racemisation (drawn dotted); its frames are those of its mirror. */
   inferred?: boolean;
+  /** How tightly its visits agree, in (0, 1]: Z of their mean distance to the state's medoid. */
+  score: number;
 }
 
 export interface EdgeSpan {
@@ -68,7 +76,7 @@ export interface EdgeSpan {
   /**
    * Horizontal root displacement over the traversal, metres, in the body frame at its start
    * ([sideways x, forward z]); present when rootXZ and heading were given. The path feature
-   * Δx of MATH.md §9 (the Markov walk turns it to the figure's heading).
+   * Δx the Markov walk uses (docs/motion-graphs.md §6.8; it turns it to the figure's heading).
    */
   move?: [number, number];
 }
@@ -87,6 +95,11 @@ export interface GraphEdge {
   symmetric: boolean;
   spans: EdgeSpan[];
   inferred?: boolean;
+  /**
+   * How closely its traversals follow one route, in (0, 1]: Z of their mean distance (along
+   * the best alignment, reversed for backward ones) to the first; 1 for a single traversal.
+   */
+  score: number;
 }
 
 export interface MotionGraph {
@@ -94,7 +107,7 @@ export interface MotionGraph {
   edges: GraphEdge[];
 }
 
-/** A line read from the plot (MATH.md §5): parallel or perpendicular to the identity axis. */
+/** A line read from the plot (docs/motion-graphs.md §3): parallel or perpendicular to the identity axis. */
 export interface Ridge {
   kind: 'parallel' | 'perpendicular';
   /** red: Z only; cyan: Z* only (mirrored); white: both. */

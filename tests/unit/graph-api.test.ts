@@ -35,7 +35,7 @@ describe('analyzeMotion input and thresholds', () => {
       expect(DEFAULT_THRESHOLDS[k]).toBeLessThan(90);
     }
     expect(distanceToAngle(angleToDistance(13))).toBeCloseTo(13, 9);
-    expect(angleToDistance(DEFAULT_THRESHOLDS.thetaS)).toBeCloseTo(1 - Math.cos((12 * Math.PI) / 360), 12);
+    expect(angleToDistance(DEFAULT_THRESHOLDS.thetaS)).toBeCloseTo(1 - Math.cos((DEFAULT_THRESHOLDS.thetaS * Math.PI) / 360), 12);
     expect(() => resolveThresholds({ thetaS: -1 })).toThrow(/thetaS/);
     expect(() => resolveThresholds({ minStillness: Number.NaN })).toThrow(/minStillness/);
     expect(resolveThresholds({ thetaHalf: 20 }).thetaHalf).toBe(20);
@@ -89,7 +89,7 @@ describe('frames and invariances', () => {
     });
 });
 
-describe('path displacement (MATH.md §9 path feature)', () => {
+describe('path displacement (the path feature, docs/motion-graphs.md §6.8)', () => {
   it('walking paths carry the root displacement, forward in the body frame; marching in place does not move', () => {
     const w = synth('walking');
     const a = analyzeMotion({ D: w.D, Dstar: w.Dstar, n: w.n, fps: w.fps, frameStep: 2, rootXZ: w.state.rootXZ, heading: w.state.heading });
@@ -169,17 +169,19 @@ describe('racemisation and exports', () => {
     expect(nl.links.every((l) => typeof (l as { source: unknown }).source === 'string')).toBe(true);
 
     const csv = motifsToCsv(a.motifs).trim().split('\n');
-    expect(csv[0]).toBe('label,from,to,period_s');
+    expect(csv[0]).toBe('label,from,to,period_s,score');
     expect(csv).toHaveLength(a.motifs.length + 1);
     for (const row of csv.slice(1)) {
-      const [label, from, to] = row.split(',');
+      const [label, from, to, , score] = row.split(',');
       expect(MOTIF_LABELS).toContain(label);
       expect(Number(to)).toBeGreaterThanOrEqual(Number(from));
+      expect(Number(score)).toBeGreaterThan(0);
+      expect(Number(score)).toBeLessThanOrEqual(1);
     }
   });
 
   it('GraphML escapes markup in names', () => {
-    const xml = toGraphML({ nodes: [{ id: 'a<b', name: 'A&"B"', symmetric: false, mirrorOf: null, frames: [1], dwell: [[1, 1]], x: 0, y: 0 }], edges: [] });
+    const xml = toGraphML({ nodes: [{ id: 'a<b', name: 'A&"B"', symmetric: false, mirrorOf: null, frames: [1], dwell: [[1, 1]], x: 0, y: 0, score: 1 }], edges: [] });
     expect(xml).toContain('id="a&lt;b"');
     expect(xml).toContain('A&amp;&quot;B&quot;');
   });
