@@ -8,6 +8,7 @@
  */
 import { chunkRowsFor, instantiateFromModule, type PreparedTile, type SimilarityKernel } from './kernel';
 import type { FromWorker, ToWorker } from './messages';
+import { fillLowerFromUpper } from './symmetric';
 
 export interface HostPort {
   post(msg: FromWorker, transfer?: Transferable[]): void;
@@ -103,11 +104,33 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
     else port.post({ type: 'result', id, r0, r1 });
   };
 
+  const sharedMemory = (what: string): WebAssembly.Memory => {
+    if (!kernel?.shared) throw new Error(`similarity worker: '${what}' needs a shared memory`);
+    return kernel.memory;
+  };
+
+  const fill = (msg: Extract<ToWorker, { type: 'fill' }>) => {
+    const buf = sharedMemory('fill').buffer;
+    const nn = msg.n * msg.n;
+    fillLowerFromUpper(new Float32Array(buf, msg.d, nn), msg.n, msg.r0, msg.r1);
+    fillLowerFromUpper(new Float32Array(buf, msg.s, nn), msg.n, msg.r0, msg.r1);
+    port.post({ type: 'result', id: msg.id, r0: msg.r0, r1: msg.r1 });
+  };
+
+  const touch = (msg: Extract<ToWorker, { type: 'touch' }>) => {
+    const words = new Int32Array(sharedMemory('touch').buffer);
+    const end = Math.min(msg.to, words.byteLength);
+    for (let at = msg.from & ~3; at < end; at += 4096) Atomics.add(words, at >> 2, 0);
+    port.post({ type: 'touched', id: msg.id });
+  };
+
   port.listen((msg) => {
     switch (msg.type) {
       case 'init': enqueue(-1, () => init(msg.memory)); break;
       case 'state': enqueue(-1, () => setState(msg)); break;
       case 'tile': enqueue(msg.id, () => tile(msg)); break;
+      case 'fill': enqueue(msg.id, () => fill(msg)); break;
+      case 'touch': enqueue(msg.id, () => touch(msg)); break;
       case 'cancel': cancelled.add(msg.id); break;
       default: port.post({ type: 'error', id: -1, message: `similarity worker: unknown message ${JSON.stringify((msg as { type?: unknown }).type)}` });
     }

@@ -10,7 +10,7 @@
  *   per worker, read one Ψ and write straight into one output region (`attachState`,
  *   `prepare` + `computeRows`); the pool decides where everything lives.
  */
-import { tileShape, type TileRequest } from './tile';
+import { firstUpperColumn, tileShape, type TileRequest } from './tile';
 
 export type { TileRequest } from './tile';
 
@@ -31,8 +31,8 @@ interface KernelExports {
   heapBase(): number;
   packColumns(psi: number, J: number, order: number, nTerms: number, j0: number, step: number, cols: number, dst: number): void;
   packRows(psi: number, J: number, order: number, weights: number, nTerms: number, i0: number, step: number, rows: number, dst: number): void;
-  tileRows(rowBuf: number, nAxial: number, nPairs: number, rows: number, colBuf: number, cols: number, outD: number, outS: number, outStride: number, wsum: number): void;
-  tileRowsD(rowBuf: number, nTerms: number, rows: number, colBuf: number, cols: number, outD: number, outStride: number, wsum: number): void;
+  tileRows(rowBuf: number, nAxial: number, nPairs: number, rows: number, colBuf: number, cols: number, outD: number, outS: number, outStride: number, wsum: number, diag: number): void;
+  tileRowsD(rowBuf: number, nTerms: number, rows: number, colBuf: number, cols: number, outD: number, outStride: number, wsum: number, diag: number): void;
 }
 
 const PAGE = 65536;
@@ -46,6 +46,8 @@ const CHUNK_PAIRS = 1 << 18;
 const COPY_CHUNK_PAIRS = 1 << 16;
 
 const align64 = (n: number) => Math.ceil(n / 64) * 64;
+/** `diag` for whole rows: far left of any column. */
+const ALL_COLUMNS = -(2 ** 30);
 
 /** The joint visiting order of the kernel: axial joints, then each limb joint and its twin. */
 export interface TermPlan {
@@ -113,6 +115,8 @@ export interface PreparedTile {
   step: number;
   rows: number;
   cols: number;
+  /** Upper requests: row r needs columns ≥ r + shift (firstUpperColumn); null: whole rows. */
+  shift: number | null;
   plan: TermPlan;
   scratch: number;
   colBuf: number;
@@ -194,13 +198,17 @@ export class SimilarityKernel {
     const colBuf = scratch + align64(J * 8);
     const rowBuf = colBuf + align64(Math.ceil(cols / 4) * J * 64);
     if (cols > 0) this.x.packColumns(this.psiPtr, J, scratch, J, req.j0, step, cols, colBuf);
-    return { i0: req.i0, step, rows, cols, plan, scratch, colBuf, rowBuf, end: scratch + bytes };
+    const shift = req.upper ? firstUpperColumn(req, 0) : null;
+    return { i0: req.i0, step, rows, cols, shift, plan, scratch, colBuf, rowBuf, end: scratch + bytes };
   }
 
   /**
    * Rows [r0, r1) of a prepared tile straight into memory: D at `outD`, D* at `outS` (0: D
-   * only); tile row r lands at out + (r − r0)·outStride floats. Calls the kernel in pieces of
-   * at most MAX_CHUNK_ROWS rows (callers wanting cancellation points pass short ranges).
+   * only); tile row r lands at out + (r − r0)·outStride floats. Upper requests fill each row
+   * from its first wanted column on (cells further left are left as they were). The kernel is
+   * called in bands of at most MAX_CHUNK_ROWS rows and one L2-sized panel of columns: short
+   * calls pick up V8's optimised code as soon as it exists, and callers wanting cancellation
+   * points pass short ranges.
    */
   computeRows(p: PreparedTile, r0: number, r1: number, outD: number, outS: number, outStride = p.cols): void {
     if (r0 < 0 || r1 > p.rows || r1 < r0) throw new Error(`tile rows [${r0}, ${r1}) outside 0..${p.rows}`);
@@ -210,20 +218,40 @@ export class SimilarityKernel {
     const J = plan.nJoints;
     const strideBytes = outStride * 4;
     // Column panels small enough to stay in L2 while every row of the chunk passes over them:
-    // without them each pair of rows streams all packed columns (2.4 MB for N = 10 000).
+    // without them each row streams all packed columns (2.4 MB for N = 10 000).
     const panel = Math.max(4, PANEL_BYTES / (J * 16)) & ~3;
     for (let r = r0; r < r1; r += MAX_CHUNK_ROWS) {
       const n = Math.min(MAX_CHUNK_ROWS, r1 - r);
+      const first = p.shift === null ? 0 : Math.max(0, r + p.shift);
+      if (first >= p.cols) break; // upper: this row and all below want nothing
       this.x.packRows(this.psiPtr, J, p.scratch, p.scratch + J * 4, J, p.i0 + r * p.step, p.step, n, p.rowBuf);
       const od = outD + (r - r0) * strideBytes;
       const os = outS + (r - r0) * strideBytes;
-      for (let c = 0; c < p.cols; c += panel) {
+      // Panels start on a multiple of 4 so each call's blocks line up with the packed blocks.
+      for (let c = first & ~3; c < p.cols; c += panel) {
         const w = Math.min(panel, p.cols - c);
         const cb = p.colBuf + (c >> 2) * J * 64;
-        if (outS !== 0) this.x.tileRows(p.rowBuf, plan.nAxial, plan.nPairs, n, cb, w, od + c * 4, os + c * 4, outStride, plan.wsum);
-        else this.x.tileRowsD(p.rowBuf, J, n, cb, w, od + c * 4, outStride, plan.wsum);
+        const diag = p.shift === null ? ALL_COLUMNS : r + p.shift - c;
+        if (outS !== 0) this.x.tileRows(p.rowBuf, plan.nAxial, plan.nPairs, n, cb, w, od + c * 4, os + c * 4, outStride, plan.wsum, diag);
+        else this.x.tileRowsD(p.rowBuf, J, n, cb, w, od + c * 4, outStride, plan.wsum, diag);
       }
     }
+  }
+
+  /**
+   * `bytes` of output space right after a prepared tile's scratch (a 64-aligned pointer), the
+   * memory grown to hold it; valid until the next prepare or setState. For results read in
+   * place (`view`): a memory reused from call to call costs no fresh page faults.
+   */
+  outputArea(p: PreparedTile, bytes: number): number {
+    const ptr = align64(p.end);
+    this.ensure(ptr + bytes);
+    return ptr;
+  }
+
+  /** Float32 view of the kernel's memory (make a new one after the memory grew). */
+  view(ptr: number, length: number): Float32Array {
+    return new Float32Array(this.memory.buffer, ptr, length);
   }
 
   /**
@@ -244,8 +272,19 @@ export class SimilarityKernel {
       this.computeRows(p, r, r + n, ptrD, outDstar ? ptrS : 0, cols);
       const buf = this.memory.buffer;
       const at = offset + (r - r0) * cols;
-      outD.set(new Float32Array(buf, ptrD, n * cols), at);
-      if (outDstar) outDstar.set(new Float32Array(buf, ptrS, n * cols), at);
+      if (p.shift === null) {
+        outD.set(new Float32Array(buf, ptrD, n * cols), at);
+        if (outDstar) outDstar.set(new Float32Array(buf, ptrS, n * cols), at);
+        continue;
+      }
+      // Upper: copy each row from its first wanted column (the rest of the buffer is stale).
+      for (let k = 0; k < n; k++) {
+        const from = Math.min(cols, Math.max(0, r + k + p.shift));
+        const len = cols - from;
+        if (len === 0) break;
+        outD.set(new Float32Array(buf, ptrD + (k * cols + from) * 4, len), at + k * cols + from);
+        if (outDstar) outDstar.set(new Float32Array(buf, ptrS + (k * cols + from) * 4, len), at + k * cols + from);
+      }
     }
   }
 

@@ -11,7 +11,8 @@
  */
 import { kernelScratchBytes, planTerms } from './kernel';
 import type { FromWorker, SharedOut, ToWorker } from './messages';
-import { tileShape, type TileRequest } from './tile';
+import { fillLowerFromUpper, splitLowerRows } from './symmetric';
+import { splitRows, tileShape, type TileRequest } from './tile';
 
 export type { TileRequest } from './tile';
 
@@ -50,6 +51,17 @@ export interface ComputeOptions {
    * often should pass its buffers back in.
    */
   out?: { D: Float32Array; Dstar: Float32Array };
+  /**
+   * The request is square (i0 = j0, i1 = j1): only its upper triangle is computed and the
+   * lower one is copied from it (D and D* are symmetric), about half the work.
+   */
+  symmetric?: boolean;
+  /**
+   * Shared memory only: the result arrays are views of the workers' memory, valid until the
+   * next compute(), setState(), reserve() or dispose(). No copy of the result and no fresh
+   * pages to fault in: what a caller that reads the result once wants (the CLI).
+   */
+  inPlace?: boolean;
 }
 
 export interface TileResult {
@@ -95,6 +107,10 @@ interface Job {
   /** Shared mode: where the pass writes. */
   outD: number;
   outS: number;
+  symmetric: boolean;
+  inPlace: boolean;
+  /** 'fill': the workers copy the upper triangle into the lower one (in place). */
+  phase: 'tiles' | 'fill';
 }
 
 interface Part {
@@ -140,6 +156,8 @@ export class SimilarityPool {
   private pendingState: PendingState | null = null;
   private state: { nFrames: number; nJoints: number; psiEnd: number } | null = null;
   private failure: Error | null = null;
+  /** reserve() calls in flight: workers still touching pages, and who waits. */
+  private readonly touches = new Map<number, { left: number; resolve: () => void }>();
   private disposed = false;
 
   private constructor(slots: Slot[], memory: WebAssembly.Memory | null, base: number, windowBytes: number) {
@@ -235,6 +253,14 @@ export class SimilarityPool {
       req.i0 < 0 || req.j0 < 0 || req.i1 > nFrames || req.j1 > nFrames || req.i1 < req.i0 || req.j1 < req.j0) {
       return Promise.reject(new Error(`SimilarityPool.compute: tile [${req.i0}, ${req.i1}) × [${req.j0}, ${req.j1}) step ${step} is not inside the ${nFrames} frames`));
     }
+    const symmetric = opts.symmetric === true;
+    const inPlace = opts.inPlace === true;
+    if (symmetric && (req.i0 !== req.j0 || req.i1 !== req.j1)) {
+      return Promise.reject(new Error('SimilarityPool.compute: symmetric needs a square request (i0 = j0, i1 = j1)'));
+    }
+    if (inPlace && (!this.shared || opts.out)) {
+      return Promise.reject(new Error('SimilarityPool.compute: inPlace needs a shared memory and no opts.out'));
+    }
     this.supersede('superseded by a newer request');
     const { rows, cols } = tileShape(req);
     if (opts.signal?.aborted) return Promise.reject(abortError('similarity request aborted'));
@@ -244,11 +270,14 @@ export class SimilarityPool {
       return Promise.reject(new Error(`SimilarityPool.compute: opts.out arrays must be distinct and hold ${rows} × ${cols} values`));
     }
     return new Promise<TileResult>((resolve, reject) => {
+      const none = new Float32Array(0);
       const job: Job = {
-        id: this.nextId++, req: { i0: req.i0, i1: req.i1, j0: req.j0, j1: req.j1, step }, rows, cols,
-        D: out ? out.D.subarray(0, n) : new Float32Array(n), Dstar: out ? out.Dstar.subarray(0, n) : new Float32Array(n),
+        id: this.nextId++, req: { i0: req.i0, i1: req.i1, j0: req.j0, j1: req.j1, step, upper: symmetric || req.upper === true }, rows, cols,
+        D: inPlace ? none : out ? out.D.subarray(0, n) : new Float32Array(n),
+        Dstar: inPlace ? none : out ? out.Dstar.subarray(0, n) : new Float32Array(n),
         resolve, reject, onProgress: opts.onProgress, signal: opts.signal, settled: false,
         passStart: 0, passEnd: 0, partsLeft: 0, rowsFinished: 0, outD: 0, outS: 0,
+        symmetric, inPlace, phase: 'tiles',
       };
       if (opts.signal) {
         job.onAbort = () => this.abort(job, abortError('similarity request aborted'));
@@ -264,7 +293,41 @@ export class SimilarityPool {
     if (this.disposed) return;
     this.supersede('similarity pool disposed');
     this.disposed = true;
+    for (const t of this.touches.values()) t.resolve();
+    this.touches.clear();
     for (const s of this.slots) s.worker.terminate();
+  }
+
+  /**
+   * Shared memory: grows it to hold `bytes` after the state area's start and has the workers
+   * write each new page once, in parallel, so a later result of that size lands in memory
+   * the operating system has already mapped (a first touch costs about 3 ms per MB on some
+   * virtual machines, more than computing it). Meant to run while the caller parses a file;
+   * requests wait for it. Without a shared memory it does nothing.
+   */
+  reserve(bytes: number): Promise<void> {
+    try {
+      this.checkUsable();
+    } catch (e) {
+      return Promise.reject(e);
+    }
+    const mem = this.memory;
+    if (!mem || !(bytes > 0)) return Promise.resolve();
+    const from = mem.buffer.byteLength;
+    const to = Math.min(MAX_PAGES * PAGE, this.base + Math.ceil(bytes));
+    if (to <= from) return Promise.resolve();
+    this.ensure(to);
+    const id = this.nextId++;
+    const n = this.slots.length;
+    return new Promise<void>((resolve) => {
+      this.touches.set(id, { left: n, resolve });
+      for (let k = 0; k < n; k++) {
+        const a = from + Math.floor(((to - from) * k) / n);
+        const b = from + Math.floor(((to - from) * (k + 1)) / n);
+        this.outstanding++;
+        this.slots[k]!.worker.postMessage({ type: 'touch', id, from: a, to: b } satisfies ToWorker, []);
+      }
+    });
   }
 
   private checkUsable(): void {
@@ -299,6 +362,8 @@ export class SimilarityPool {
   private fail(err: Error): void {
     if (this.failure || this.disposed) return;
     this.failure = err;
+    for (const t of this.touches.values()) t.resolve();
+    this.touches.clear();
     if (this.pending) { const j = this.pending; this.pending = null; this.settle(j); j.reject(err); }
     if (this.current) { const j = this.current; this.current = null; this.settle(j); j.reject(err); }
   }
@@ -359,7 +424,8 @@ export class SimilarityPool {
     let scratch0 = 0;
     const scratchBytes = align64(kernelScratchBytes(cols, st.nJoints));
     if (this.memory) {
-      const passRows = Math.max(1, Math.floor(this.windowBytes / (8 * cols)));
+      // In place: one pass, whatever its size (the caller reads the memory itself).
+      const passRows = job.inPlace ? job.rows : Math.max(1, Math.floor(this.windowBytes / (8 * cols)));
       end = Math.min(job.rows, start + passRows);
       const n = end - start;
       job.outD = st.psiEnd;
@@ -371,11 +437,14 @@ export class SimilarityPool {
     job.passEnd = end;
     const rows = end - start;
     const nParts = Math.min(this.slots.length, rows);
-    job.partsLeft = nParts;
+    // Parts of equal work: on an upper triangle the first rows are the longest.
+    const bounds = splitRows(job.req, start, end, nParts);
+    job.partsLeft = 0;
     job.rowsFinished = 0;
     for (let k = 0; k < nParts; k++) {
-      const r0 = start + Math.floor((rows * k) / nParts);
-      const r1 = start + Math.floor((rows * (k + 1)) / nParts);
+      const r0 = bounds[k]!;
+      const r1 = bounds[k + 1]!;
+      if (r1 <= r0) continue;
       const slot = this.slots[k]!;
       slot.part = { job, r0, r1, rowsDone: 0 };
       let out: SharedOut | undefined;
@@ -391,8 +460,27 @@ export class SimilarityPool {
         slot.spare = [];
         msg = { type: 'tile', id: job.id, req: job.req, r0, r1, reuse: transfer };
       }
+      job.partsLeft++;
       this.outstanding++;
       slot.worker.postMessage(msg, transfer);
+    }
+  }
+
+  /** In place and symmetric: every worker fills a band of the lower triangle. */
+  private startFill(job: Job): void {
+    job.phase = 'fill';
+    const n = job.rows;
+    const bounds = splitLowerRows(n, Math.min(this.slots.length, n));
+    job.partsLeft = 0;
+    for (let k = 0; k + 1 < bounds.length; k++) {
+      const r0 = bounds[k]!;
+      const r1 = bounds[k + 1]!;
+      if (r1 <= r0) continue;
+      const slot = this.slots[k]!;
+      slot.part = { job, r0, r1, rowsDone: 0 };
+      job.partsLeft++;
+      this.outstanding++;
+      slot.worker.postMessage({ type: 'fill', id: job.id, d: job.outD, s: job.outS, n, r0, r1 } satisfies ToWorker, []);
     }
   }
 
@@ -427,7 +515,7 @@ export class SimilarityPool {
         if (msg.type === 'error') {
           if (!job.settled) this.abort(job, new Error(msg.message));
         } else if (msg.type === 'result' && !job.settled) {
-          job.rowsFinished += part.r1 - part.r0;
+          if (job.phase === 'tiles') job.rowsFinished += part.r1 - part.r0;
           if (msg.D && msg.Dstar) {
             job.D.set(msg.D, msg.r0 * job.cols);
             job.Dstar.set(msg.Dstar, msg.r0 * job.cols);
@@ -440,6 +528,16 @@ export class SimilarityPool {
         this.pump();
         return;
       }
+      case 'touched': {
+        this.outstanding--;
+        const t = this.touches.get(msg.id);
+        if (t && --t.left === 0) {
+          this.touches.delete(msg.id);
+          t.resolve();
+        }
+        this.pump();
+        return;
+      }
       case 'ready':
         return;
     }
@@ -447,7 +545,11 @@ export class SimilarityPool {
 
   private finishPass(job: Job): void {
     const cols = job.cols;
-    if (this.memory) {
+    if (job.phase === 'fill') {
+      this.resolveJob(job);
+      return;
+    }
+    if (this.memory && !job.inPlace) {
       const n = (job.passEnd - job.passStart) * cols;
       const buf = this.memory.buffer;
       job.D.set(new Float32Array(buf, job.outD, n), job.passStart * cols);
@@ -461,6 +563,24 @@ export class SimilarityPool {
         this.abort(job, e);
       }
       return;
+    }
+    if (job.symmetric && job.inPlace && job.rows > 1) {
+      this.startFill(job);
+      return;
+    }
+    if (job.symmetric) {
+      fillLowerFromUpper(job.D, job.rows);
+      fillLowerFromUpper(job.Dstar, job.rows);
+    }
+    this.resolveJob(job);
+  }
+
+  private resolveJob(job: Job): void {
+    const cols = job.cols;
+    if (job.inPlace) {
+      const buf = this.memory!.buffer;
+      job.D = new Float32Array(buf, job.outD, job.rows * cols);
+      job.Dstar = new Float32Array(buf, job.outS, job.rows * cols);
     }
     this.current = null;
     this.settle(job);

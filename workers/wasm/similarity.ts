@@ -1,21 +1,32 @@
 // @shared-memory
-// D and D* (MATH.md §4) for a rectangle of frame pairs, in AssemblyScript with SIMD.
+// D and D* (docs/conventions.md, "Distances and similarities") for a rectangle of frame pairs,
+// in AssemblyScript with SIMD. See docs/similarity-kernel.md for the layout and the costs.
 //
-// Layout (STACK.md: layout matters more than anything): the tile's COLUMN frames are packed
-// frames-across-lanes, four frames per v128 and one v128 per quaternion component, so one
-// block of four output cells needs no horizontal sums and is stored with one v128.store.
-// ROW frames are broadcast (load32_splat) from a small per-row buffer, and two rows share
-// every column load.
+// Layout: the tile's COLUMN frames are packed frames-across-lanes, four frames per v128 and
+// one v128 per quaternion component, so one block of four output cells needs no horizontal
+// sums and is stored with one v128.store. ROW frames are broadcast (load32_splat) from a small
+// per-row buffer.
 //
 // Joints are visited as "terms" in a fixed order: the axial joints first, then each limb
 // joint immediately followed by its twin. For an axial joint the mirror W only flips y and z,
 // so with P = w·w' + x·x' and Q = y·y' + z·z' the two dots are P + Q (for D) and P − Q (for
-// D*). For a twin pair (k, t), D* needs q_ak · W(q_bt) = P(ak, bt) − Q(ak, bt), i.e. the same
-// column data read with the other row joint.
+// D*): one set of products serves both. For a limb term s (column joint k) D* needs
+// q_a,twin(k) · W(q_bk) = P − Q of the same column data against the twin's row term, which
+// sits 16 bytes after an even term of a pair and 16 bytes before an odd one.
 //
 // Weights are folded into the ROW side: w_k·|q_ak·q_bk| = |(w_k q_ak)·q_bk|, and the D* term
-// of row joint k also carries w_k (D*_ab = Σ_k w_k d(q_ak, (WΨ_b)_k)), so scaling row joint
-// k by w_k serves D and D* with unequal weights too. Then D = Σw − Σ|dot| per cell.
+// of row joint k also carries w_k, so scaling row joint k by w_k serves D and D* with unequal
+// weights too. Then D = Σw − Σ|dot| per cell.
+//
+// Register budget (x64 has 16 SIMD registers; V8 issues a loop body's loads before its
+// arithmetic, so everything one iteration loads is live at once): D alone takes two rows per
+// iteration (4 column vectors + 8 broadcasts + 2 sums), D + D* one row and one column term
+// (4 + 8 + 2 for a limb term). |x| is an AND with a mask held in a register: f32x4.abs makes
+// V8 rebuild its mask every time (three instructions instead of one).
+//
+// Upper triangle: `diag` is the column of row 0's first wanted cell (row r wants columns
+// ≥ diag + r); whole blocks of four columns before it are skipped and their cells left as they
+// were. A very negative diag computes whole rows.
 //
 // No allocation here: the host lays out memory and passes pointers, so several instances
 // (one per worker) can share one imported memory.
@@ -83,18 +94,6 @@ export function packRows(psi: usize, J: i32, order: usize, weights: usize, nTerm
   }
 }
 
-// w·w' + x·x' of a broadcast row quaternion at `a` against four column frames c0, c1.
-// @ts-ignore: decorator
-@inline function pPart(a: usize, c0: v128, c1: v128): v128 {
-  return f32x4.add(f32x4.mul(v128.load32_splat(a), c0), f32x4.mul(v128.load32_splat(a, 4), c1));
-}
-
-// y·y' + z·z'
-// @ts-ignore: decorator
-@inline function qPart(a: usize, c2: v128, c3: v128): v128 {
-  return f32x4.add(f32x4.mul(v128.load32_splat(a, 8), c2), f32x4.mul(v128.load32_splat(a, 12), c3));
-}
-
 // Stores the first `n` (1..3) lanes of v at p.
 // @ts-ignore: decorator
 @inline function storeLanes(p: usize, v: v128, n: i32): void {
@@ -103,97 +102,52 @@ export function packRows(psi: usize, J: i32, order: usize, weights: usize, nTerm
   if (n > 2) v128.store32_lane(p, v, 2, 8);
 }
 
+// The dot of a broadcast row quaternion at `a` with four column frames (components c0..c3).
+// @ts-ignore: decorator
+@inline function dotSplat(a: usize, c0: v128, c1: v128, c2: v128, c3: v128): v128 {
+  return f32x4.add(
+    f32x4.add(f32x4.mul(v128.load32_splat(a), c0), f32x4.mul(v128.load32_splat(a, 4), c1)),
+    f32x4.add(f32x4.mul(v128.load32_splat(a, 8), c2), f32x4.mul(v128.load32_splat(a, 12), c3)));
+}
+// The same against the mirrored columns: P − Q.
+// @ts-ignore: decorator
+@inline function dotSplatMirror(a: usize, c0: v128, c1: v128, c2: v128, c3: v128): v128 {
+  return f32x4.sub(
+    f32x4.add(f32x4.mul(v128.load32_splat(a), c0), f32x4.mul(v128.load32_splat(a, 4), c1)),
+    f32x4.add(f32x4.mul(v128.load32_splat(a, 8), c2), f32x4.mul(v128.load32_splat(a, 12), c3)));
+}
+
+// First block of four columns that row `r` needs (see `diag` above).
+// @ts-ignore: decorator
+@inline function firstBlock(diag: i32, r: i32): i32 {
+  const b = (diag + r) >> 2;
+  return b < 0 ? 0 : b;
+}
+
 /**
  * D (at outD) and D* (at outS) for `rows` packed rows (rowBuf, from packRows) against `cols`
  * packed columns (colBuf, from packColumns). Output row r starts at out + r·outStride floats.
  * `wsum` = Σ weights (D = Σ w_k (1 − |dot_k|) = wsum − Σ |w_k dot_k|).
  */
 export function tileRows(rowBuf: usize, nAxial: i32, nPairs: i32, rows: i32, colBuf: usize, cols: i32,
-                         outD: usize, outS: usize, outStride: i32, wsum: f32): void {
-  const nTerms = nAxial + 2 * nPairs;
+                         outD: usize, outS: usize, outStride: i32, wsum: f32, diag: i32): void {
+  const nLimb = 2 * nPairs;
+  const nTerms = nAxial + nLimb;
   const rowBytes = <usize>nTerms << 4;
   const blockBytes = <usize>nTerms << 6;
   const full = cols >> 2;
   const rem = cols & 3;
   const nBlocks = (cols + 3) >> 2;
   const W = f32x4.splat(wsum);
+  const M = i32x4.splat(0x7fffffff);
   const strideBytes = <usize>outStride << 2;
-  let r = 0;
-  for (; r + 2 <= rows; r += 2) {
-    const a0 = rowBuf + <usize>r * rowBytes;
-    const a1 = a0 + rowBytes;
-    const od0 = outD + <usize>r * strideBytes;
-    const od1 = od0 + strideBytes;
-    const os0 = outS + <usize>r * strideBytes;
-    const os1 = os0 + strideBytes;
-    let col = colBuf;
-    for (let b = 0; b < nBlocks; b++) {
-      let d0 = f32x4.splat(0);
-      let s0 = f32x4.splat(0);
-      let d1 = f32x4.splat(0);
-      let s1 = f32x4.splat(0);
-      let p0 = a0;
-      let p1 = a1;
-      for (let k = 0; k < nAxial; k++) {
-        const c0 = v128.load(col);
-        const c1 = v128.load(col, 16);
-        const c2 = v128.load(col, 32);
-        const c3 = v128.load(col, 48);
-        let P = pPart(p0, c0, c1);
-        let Q = qPart(p0, c2, c3);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(P, Q)));
-        s0 = f32x4.add(s0, f32x4.abs(f32x4.sub(P, Q)));
-        P = pPart(p1, c0, c1);
-        Q = qPart(p1, c2, c3);
-        d1 = f32x4.add(d1, f32x4.abs(f32x4.add(P, Q)));
-        s1 = f32x4.add(s1, f32x4.abs(f32x4.sub(P, Q)));
-        col += 64;
-        p0 += 16;
-        p1 += 16;
-      }
-      for (let k = 0; k < nPairs; k++) {
-        // Column joint k: D with row joint k, D* with row twin t (row t · W(column k)).
-        let c0 = v128.load(col);
-        let c1 = v128.load(col, 16);
-        let c2 = v128.load(col, 32);
-        let c3 = v128.load(col, 48);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(pPart(p0, c0, c1), qPart(p0, c2, c3))));
-        s0 = f32x4.add(s0, f32x4.abs(f32x4.sub(pPart(p0 + 16, c0, c1), qPart(p0 + 16, c2, c3))));
-        d1 = f32x4.add(d1, f32x4.abs(f32x4.add(pPart(p1, c0, c1), qPart(p1, c2, c3))));
-        s1 = f32x4.add(s1, f32x4.abs(f32x4.sub(pPart(p1 + 16, c0, c1), qPart(p1 + 16, c2, c3))));
-        // Column twin t: D with row t, D* with row k.
-        c0 = v128.load(col, 64);
-        c1 = v128.load(col, 80);
-        c2 = v128.load(col, 96);
-        c3 = v128.load(col, 112);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(pPart(p0 + 16, c0, c1), qPart(p0 + 16, c2, c3))));
-        s0 = f32x4.add(s0, f32x4.abs(f32x4.sub(pPart(p0, c0, c1), qPart(p0, c2, c3))));
-        d1 = f32x4.add(d1, f32x4.abs(f32x4.add(pPart(p1 + 16, c0, c1), qPart(p1 + 16, c2, c3))));
-        s1 = f32x4.add(s1, f32x4.abs(f32x4.sub(pPart(p1, c0, c1), qPart(p1, c2, c3))));
-        col += 128;
-        p0 += 32;
-        p1 += 32;
-      }
-      const o = <usize>b << 4;
-      if (b < full) {
-        v128.store(od0 + o, f32x4.sub(W, d0));
-        v128.store(od1 + o, f32x4.sub(W, d1));
-        v128.store(os0 + o, f32x4.sub(W, s0));
-        v128.store(os1 + o, f32x4.sub(W, s1));
-      } else {
-        storeLanes(od0 + o, f32x4.sub(W, d0), rem);
-        storeLanes(od1 + o, f32x4.sub(W, d1), rem);
-        storeLanes(os0 + o, f32x4.sub(W, s0), rem);
-        storeLanes(os1 + o, f32x4.sub(W, s1), rem);
-      }
-    }
-  }
-  if (r < rows) {
+  for (let r = 0; r < rows; r++) {
     const a0 = rowBuf + <usize>r * rowBytes;
     const od0 = outD + <usize>r * strideBytes;
     const os0 = outS + <usize>r * strideBytes;
-    let col = colBuf;
-    for (let b = 0; b < nBlocks; b++) {
+    const b0 = firstBlock(diag, r);
+    let col = colBuf + <usize>b0 * blockBytes;
+    for (let b = b0; b < nBlocks; b++) {
       let d0 = f32x4.splat(0);
       let s0 = f32x4.splat(0);
       let p0 = a0;
@@ -202,28 +156,26 @@ export function tileRows(rowBuf: usize, nAxial: i32, nPairs: i32, rows: i32, col
         const c1 = v128.load(col, 16);
         const c2 = v128.load(col, 32);
         const c3 = v128.load(col, 48);
-        const P = pPart(p0, c0, c1);
-        const Q = qPart(p0, c2, c3);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(P, Q)));
-        s0 = f32x4.add(s0, f32x4.abs(f32x4.sub(P, Q)));
+        const P = f32x4.add(f32x4.mul(v128.load32_splat(p0), c0), f32x4.mul(v128.load32_splat(p0, 4), c1));
+        const Q = f32x4.add(f32x4.mul(v128.load32_splat(p0, 8), c2), f32x4.mul(v128.load32_splat(p0, 12), c3));
+        d0 = f32x4.add(d0, v128.and(f32x4.add(P, Q), M));
+        s0 = f32x4.add(s0, v128.and(f32x4.sub(P, Q), M));
         col += 64;
         p0 += 16;
       }
-      for (let k = 0; k < nPairs; k++) {
-        let c0 = v128.load(col);
-        let c1 = v128.load(col, 16);
-        let c2 = v128.load(col, 32);
-        let c3 = v128.load(col, 48);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(pPart(p0, c0, c1), qPart(p0, c2, c3))));
-        s0 = f32x4.add(s0, f32x4.abs(f32x4.sub(pPart(p0 + 16, c0, c1), qPart(p0 + 16, c2, c3))));
-        c0 = v128.load(col, 64);
-        c1 = v128.load(col, 80);
-        c2 = v128.load(col, 96);
-        c3 = v128.load(col, 112);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(pPart(p0 + 16, c0, c1), qPart(p0 + 16, c2, c3))));
-        s0 = f32x4.add(s0, f32x4.abs(f32x4.sub(pPart(p0, c0, c1), qPart(p0, c2, c3))));
-        col += 128;
-        p0 += 32;
+      // Limb terms, one column term per iteration: D with its own row term, D* with the twin's
+      // row term (the pair partner, 16 bytes after an even term and 16 before an odd one).
+      let off: isize = 16;
+      for (let k = 0; k < nLimb; k++) {
+        const c0 = v128.load(col);
+        const c1 = v128.load(col, 16);
+        const c2 = v128.load(col, 32);
+        const c3 = v128.load(col, 48);
+        d0 = f32x4.add(d0, v128.and(dotSplat(p0, c0, c1, c2, c3), M));
+        s0 = f32x4.add(s0, v128.and(dotSplatMirror(<usize>(<isize>p0 + off), c0, c1, c2, c3), M));
+        col += 64;
+        p0 += 16;
+        off = -off;
       }
       const o = <usize>b << 4;
       if (b < full) {
@@ -239,12 +191,14 @@ export function tileRows(rowBuf: usize, nAxial: i32, nPairs: i32, rows: i32, col
 
 /** D alone (no mirror): same layout as tileRows, for callers that do not need D*. */
 export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, cols: i32,
-                          outD: usize, outStride: i32, wsum: f32): void {
+                          outD: usize, outStride: i32, wsum: f32, diag: i32): void {
   const rowBytes = <usize>nTerms << 4;
+  const blockBytes = <usize>nTerms << 6;
   const full = cols >> 2;
   const rem = cols & 3;
   const nBlocks = (cols + 3) >> 2;
   const W = f32x4.splat(wsum);
+  const M = i32x4.splat(0x7fffffff);
   const strideBytes = <usize>outStride << 2;
   let r = 0;
   for (; r + 2 <= rows; r += 2) {
@@ -252,8 +206,9 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
     const a1 = a0 + rowBytes;
     const od0 = outD + <usize>r * strideBytes;
     const od1 = od0 + strideBytes;
-    let col = colBuf;
-    for (let b = 0; b < nBlocks; b++) {
+    const b0 = firstBlock(diag, r);
+    let col = colBuf + <usize>b0 * blockBytes;
+    for (let b = b0; b < nBlocks; b++) {
       let d0 = f32x4.splat(0);
       let d1 = f32x4.splat(0);
       let p0 = a0;
@@ -263,8 +218,8 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
         const c1 = v128.load(col, 16);
         const c2 = v128.load(col, 32);
         const c3 = v128.load(col, 48);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(pPart(p0, c0, c1), qPart(p0, c2, c3))));
-        d1 = f32x4.add(d1, f32x4.abs(f32x4.add(pPart(p1, c0, c1), qPart(p1, c2, c3))));
+        d0 = f32x4.add(d0, v128.and(dotSplat(p0, c0, c1, c2, c3), M));
+        d1 = f32x4.add(d1, v128.and(dotSplat(p1, c0, c1, c2, c3), M));
         col += 64;
         p0 += 16;
         p1 += 16;
@@ -282,8 +237,9 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
   if (r < rows) {
     const a0 = rowBuf + <usize>r * rowBytes;
     const od0 = outD + <usize>r * strideBytes;
-    let col = colBuf;
-    for (let b = 0; b < nBlocks; b++) {
+    const b0 = firstBlock(diag, r);
+    let col = colBuf + <usize>b0 * blockBytes;
+    for (let b = b0; b < nBlocks; b++) {
       let d0 = f32x4.splat(0);
       let p0 = a0;
       for (let k = 0; k < nTerms; k++) {
@@ -291,7 +247,7 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
         const c1 = v128.load(col, 16);
         const c2 = v128.load(col, 32);
         const c3 = v128.load(col, 48);
-        d0 = f32x4.add(d0, f32x4.abs(f32x4.add(pPart(p0, c0, c1), qPart(p0, c2, c3))));
+        d0 = f32x4.add(d0, v128.and(dotSplat(p0, c0, c1, c2, c3), M));
         col += 64;
         p0 += 16;
       }
