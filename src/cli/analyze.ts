@@ -1,24 +1,24 @@
 /**
- * `npm run analyze`: a motion file to its Z/Z* numbers, picture and matrices.
+ * `npm run analyze`: a motion file to its Z/Z* numbers, picture and matrices; two files against
+ * each other (--compare-*); a whole corpus (--corpus); or shard outputs merged (--merge).
  * Exit code 2 with one line on stderr for bad input or usage (no stack trace).
  */
-import { closeSync, openSync, writeFileSync, writeSync } from 'node:fs';
-import { basename } from 'node:path';
+import { writeFileSync } from 'node:fs';
+import { availableParallelism } from 'node:os';
 import { pathToFileURL } from 'node:url';
 import { parseArgs, USAGE, UsageError, type AnalyzeArgs } from './args';
-import { loadAsfAmc, loadBvh, type LoadedClip } from './loadInput';
+import { estimateFrames, loadAsfAmc, loadBvh, type LoadedClip } from './loadInput';
 import { encodePng } from './png';
 import { InputError } from '../mocap/errors';
-import { bodyState, mirrorState, selectFrames, type BodyState } from '../mocap/state';
-import { npyHeader, float32Bytes } from '../similarity/npy';
-import { autoThetaHalf, betaFromThetaHalf, medianUpper, symmetricThreshold, THETA_SYMMETRIC_DEFAULT } from '../similarity/sensitivity';
-import { stateDistance } from '../similarity/reference';
 import { rasterTriangle } from '../similarity/triangleRaster';
-import { createDistanceEngine, type DistanceEngine } from './engine';
-import { analyzeClipGraph } from './graphStep';
+import { inputNames, runCompare } from './compare';
+import { runCorpus } from './corpus';
+import { mergeOutputs } from './corpusOutput';
+import { createDistanceEngine, createKernelEngine, squareBytes, type DistanceEngine } from './engine';
+import { writeSymmetricNpy, writeWholeNpy } from './npyWriter';
+import { analyzeTrial, overviewStep } from './trial';
 
-/** Above this many frames the statistics, picture and graph use a subsampled overview. */
-export const OVERVIEW_MAX = 4000;
+export { OVERVIEW_MAX } from './trial';
 
 export interface AnalyzeResult {
   report: Record<string, unknown>;
@@ -30,136 +30,99 @@ function now(): number {
   return performance.now();
 }
 
-/** Selects the frames the user asked for: AMC frame numbers or BVH rows (already ranged). */
-function rangeIndices(loaded: LoadedClip, args: AnalyzeArgs): { i0: number; i1: number } {
-  const fn = loaded.clip.frameNumbers;
-  if (loaded.clip.source === 'bvh') return { i0: 0, i1: fn.length };
-  const from = args.from ?? fn[0]!;
-  const to = args.to ?? fn[fn.length - 1]!;
-  let i0 = 0;
-  while (i0 < fn.length && fn[i0]! < from) i0++;
-  let i1 = fn.length;
-  while (i1 > i0 && fn[i1 - 1]! > to) i1--;
-  if (i1 <= i0) throw new InputError(loaded.clip.name, 0, `no frames in ${from}..${to} (the file has frames ${fn[0]}..${fn[fn.length - 1]})`);
-  return { i0, i1 };
+/**
+ * The engine for `--jobs` threads, started at once so its workers load while the file is
+ * parsed; a pool that cannot start falls back to one thread.
+ */
+function startEngine(args: AnalyzeArgs, log: Log): Promise<DistanceEngine> {
+  const jobs = args.jobs ?? availableParallelism();
+  return createDistanceEngine(jobs).catch((e: unknown) => {
+    log(`worker pool unavailable (${e instanceof Error ? e.message : String(e)}): computing on one thread`);
+    return createKernelEngine();
+  });
+}
+
+/** Maps the overview's memory in the pool's workers while the main thread parses. */
+function reserveForFile(engine: Promise<DistanceEngine>, path: string, args: AnalyzeArgs): void {
+  const frames = estimateFrames(path);
+  if (!frames) return;
+  const first = args.from ?? 1;
+  const last = Math.min(frames, args.to ?? frames);
+  const used = Math.max(1, Math.ceil((last - first + 1) / args.step));
+  const n = Math.ceil(used / overviewStep(used));
+  void engine.then((e) => e.reserve(squareBytes(n, used, 15))).catch(() => {});
+}
+
+function loadMain(args: AnalyzeArgs, log: Log): Promise<LoadedClip> {
+  return args.bvh
+    ? Promise.resolve().then(() => loadBvh(args.bvh!, { from: args.from, to: args.to }))
+    : loadAsfAmc(args.asf!, args.amc!, (f) => log(`parsing ${Math.round(f * 100)}%`));
 }
 
 export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promise<AnalyzeResult> {
   const timings: Record<string, number> = {};
-  let t = now();
-  const loaded = args.bvh
-    ? loadBvh(args.bvh, { from: args.from, to: args.to })
-    : await loadAsfAmc(args.asf!, args.amc!, (f) => log(`parsing ${Math.round(f * 100)}%`));
-  timings.parse_ms = now() - t;
+  const engineStart = startEngine(args, log);
+  reserveForFile(engineStart, (args.bvh ?? args.amc)!, args);
+  let engine: DistanceEngine | null = null;
+  try {
+    let t = now();
+    const loaded = await loadMain(args, log);
+    timings.parse_ms = now() - t;
+    t = now();
+    engine = await engineStart;
+    timings.kernel_init_ms = now() - t; // what was left of starting the workers after parsing
+    const a = await analyzeTrial(loaded, args, engine, timings);
+    log(`${loaded.clip.name}: ${a.state.nFrames} frames used at ${a.state.fps} fps, ${a.state.joints.length} joints`);
 
-  t = now();
-  const { i0, i1 } = rangeIndices(loaded, args);
-  const full = bodyState(loaded.clip);
-  const state: BodyState = i0 === 0 && i1 === full.nFrames && args.step === 1 ? full : selectFrames(full, i0, i1, args.step);
-  const fileFrames: number[] = [];
-  for (let f = i0; f < i1; f += args.step) fileFrames.push(loaded.clip.frameNumbers[f]!);
-  const psi = Float32Array.from(state.psi);
-  const psiMirror = mirrorState(state.psi, state.twin, new Float32Array(state.psi.length)) as Float32Array;
-  timings.state_ms = now() - t;
-  const N = state.nFrames;
-  log(`${basename(loaded.clip.name)}: ${N} frames used at ${state.fps} fps, ${state.joints.length} joints`);
+    // The picture and the graph files first: the matrices below reuse the overview's memory.
+    t = now();
+    const n = a.overview.rows;
+    if (args.png) {
+      const img = rasterTriangle(a.overview.D, a.overview.Dstar, n, a.beta, args.width);
+      writeFileSync(args.png, encodePng(img.width, img.height, img.rgba));
+    }
+    if (args.dot) writeFileSync(args.dot, a.dot);
+    if (args.graphml) writeFileSync(args.graphml, a.graphml);
+    if (args.npy) {
+      // Full resolution: the overview itself when it is, else streamed in bands.
+      if (a.ovStep === 1) await writeWholeNpy(`${args.npy}.D.npy`, `${args.npy}.Dstar.npy`, a.overview);
+      else await writeSymmetricNpy(`${args.npy}.D.npy`, `${args.npy}.Dstar.npy`, a.state.nFrames, engine);
+    }
+    timings.write_ms = now() - t;
 
-  t = now();
-  const engine: DistanceEngine = await createDistanceEngine({ psi, twin: state.twin, weights: state.weights });
-  timings.kernel_init_ms = now() - t;
-
-  // Overview: the full matrix when it is small enough, else every k-th frame.
-  t = now();
-  const ovStep = Math.max(1, Math.ceil(N / OVERVIEW_MAX));
-  const n = Math.ceil(N / ovStep);
-  const D = new Float32Array(n * n);
-  const Dstar = new Float32Array(n * n);
-  engine.tile({ i0: 0, i1: N, j0: 0, j1: N, step: ovStep }, D, Dstar);
-  timings.similarity_ms = now() - t;
-
-  const medianD = medianUpper(D, n);
-  const thetaHalfAuto = args.thetaHalf === undefined;
-  const thetaHalf = args.thetaHalf ?? autoThetaHalf(medianD);
-  const beta = betaFromThetaHalf(thetaHalf);
-  const thetaS = args.thetaSymmetric ?? THETA_SYMMETRIC_DEFAULT;
-  const symThreshold = symmetricThreshold(thetaS);
-  // D*_ii on every used frame (not only the overview's).
-  const J = state.joints.length;
-  let symmetric = 0;
-  for (let f = 0; f < N; f++) {
-    const a = psi.subarray(f * J * 4, (f + 1) * J * 4);
-    const m = psiMirror.subarray(f * J * 4, (f + 1) * J * 4);
-    if (stateDistance(a, m, state.weights) <= symThreshold) symmetric++;
+    const { kernel, ...numbers } = a.report;
+    const report: Record<string, unknown> = { input: inputNames(args.asf, args.amc, args.bvh), ...numbers, kernel, timings };
+    if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
+    return { report };
+  } finally {
+    (engine ?? (await engineStart.catch(() => null)))?.dispose();
   }
-  const symmetricFraction = symmetric / N;
-
-  t = now();
-  const graphPart = await analyzeClipGraph({
-    D, Dstar, n, fps: state.fps / ovStep, state, ovStep, fileFrames, thetaSymmetric: args.thetaSymmetric,
-  });
-  timings.analysis_ms = now() - t;
-
-  t = now();
-  if (args.npy) {
-    writeNpyStreamed(`${args.npy}.D.npy`, `${args.npy}.Dstar.npy`, N, engine);
-  }
-  if (args.png) {
-    const img = rasterTriangle(D, Dstar, n, beta, args.width);
-    writeFileSync(args.png, encodePng(img.width, img.height, img.rgba));
-  }
-  if (args.dot) writeFileSync(args.dot, graphPart.dot);
-  if (args.graphml) writeFileSync(args.graphml, graphPart.graphml);
-  timings.write_ms = now() - t;
-
-  const report: Record<string, unknown> = {
-    input: args.bvh ? { bvh: basename(args.bvh) } : { asf: basename(args.asf!), amc: basename(args.amc!) },
-    framesInFile: loaded.framesInFile,
-    restPoseTrimmed: loaded.trimmed,
-    framesUsed: N,
-    frameRange: { from: fileFrames[0], to: fileFrames[fileFrames.length - 1], step: args.step },
-    fps: state.fps,
-    joints: state.joints,
-    missingJoints: state.missing,
-    weights: Array.from(state.weights),
-    thetaHalf,
-    thetaHalfAuto,
-    beta,
-    medianD,
-    thetaSymmetric: thetaS,
-    symmetricThreshold: symThreshold,
-    symmetricFraction,
-    overviewStep: ovStep,
-    kernel: engine.name,
-    timings,
-    ...graphPart.json,
-  };
-  if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
-  engine.dispose?.();
-  return { report };
 }
 
-/** Full-resolution D and D* streamed to disk in row blocks: memory stays O(block × N). */
-function writeNpyStreamed(pathD: string, pathDs: string, N: number, engine: DistanceEngine): void {
-  const block = Math.max(1, Math.min(N, Math.floor((8 << 20) / Math.max(1, N))));
-  const bufD = new Float32Array(block * N);
-  const bufDs = new Float32Array(block * N);
-  const fd = openSync(pathD, 'w');
-  const fds = openSync(pathDs, 'w');
+/** Two recordings against each other: the rectangle, its picture and matrices, the warp. */
+export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): Promise<AnalyzeResult> {
+  const timings: Record<string, number> = {};
+  const engineStart = startEngine(args, log);
+  let engine: DistanceEngine | null = null;
   try {
-    writeSync(fd, npyHeader([N, N]));
-    writeSync(fds, npyHeader([N, N]));
-    for (let i = 0; i < N; i += block) {
-      const i1 = Math.min(N, i + block);
-      const rows = i1 - i;
-      const d = bufD.subarray(0, rows * N);
-      const ds = bufDs.subarray(0, rows * N);
-      engine.tile({ i0: i, i1, j0: 0, j1: N }, d, ds);
-      writeSync(fd, float32Bytes(d));
-      writeSync(fds, float32Bytes(ds));
-    }
+    let t = now();
+    const a = await loadMain(args, log);
+    const compareAsf = args.compareAsf ?? args.asf;
+    const b = args.compareBvh ? loadBvh(args.compareBvh) : await loadAsfAmc(compareAsf!, args.compareAmc!);
+    timings.parse_ms = now() - t;
+    t = now();
+    engine = await engineStart;
+    timings.kernel_init_ms = now() - t;
+    const report = await runCompare(args, {
+      a, b,
+      inputA: inputNames(args.asf, args.amc, args.bvh),
+      inputB: inputNames(compareAsf, args.compareAmc, args.compareBvh),
+    }, engine, timings);
+    report.timings = timings;
+    if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
+    return { report };
   } finally {
-    closeSync(fd);
-    closeSync(fds);
+    (engine ?? (await engineStart.catch(() => null)))?.dispose();
   }
 }
 
@@ -180,6 +143,24 @@ export async function main(argv: string[]): Promise<number> {
   }
   const log: Log = args.quiet ? () => {} : (m) => { if (!m.startsWith('parsing')) process.stderr.write(`${m}\n`); };
   try {
+    if (args.merge.length > 0) {
+      const r = mergeOutputs(args.merge, args.out!);
+      log(`merged ${r.trials} trials (${r.errors} errors) into ${args.out}`);
+      return 0;
+    }
+    if (args.corpus) {
+      const t0 = now();
+      const s = await runCorpus(args, args.quiet ? null : process.stderr);
+      log(`${s.found} trials in ${args.corpus}${args.shard ? `, ${s.inShard} in shard ${args.shard.index}/${args.shard.count}` : ''}: `
+        + `${s.analysed - s.errors} analysed, ${s.errors} errors, ${s.skipped} already in ${args.out} (${((now() - t0) / 1000).toFixed(1)} s)`);
+      return 0;
+    }
+    if (args.compareAmc || args.compareBvh) {
+      const { report } = await runCompareFiles(args, log);
+      const w = report.dtw as { meanCost: number; meanAngle: number; mirroredFraction: number };
+      log(`time warp: mean D ${w.meanCost.toFixed(4)} along the path (${w.meanAngle.toFixed(1)}° per joint), mirror side on ${(w.mirroredFraction * 100).toFixed(0)}% of it`);
+      return 0;
+    }
     const { report } = await runAnalyze(args, log);
     if (!args.quiet) {
       const r = report as { framesUsed: number; fps: number; thetaHalf: number; beta: number; medianD: number; symmetricFraction: number; classification?: { labels: string[]; period_s: number | null } };

@@ -1,15 +1,16 @@
 /**
- * The CLI's source of D and D* tiles: the WebAssembly kernel (the same .wasm the page runs),
- * warmed up once so long calls do not run on V8's baseline tier.
+ * The CLI's source of D and D*: the WebAssembly kernel (the same .wasm the page runs), either
+ * as a pool of worker_threads (one per core by default) or as one kernel on the calling
+ * thread (a corpus worker, or `--jobs 1`).
+ *
+ * Results are views of the kernel's memory, valid until the engine's next call: a memory that
+ * is reused from call to call (and from trial to trial) costs no fresh page faults, which on
+ * some machines cost more than the arithmetic (docs/similarity-kernel.md §3).
  */
+import type { SimilarityKernel } from '../similarity/kernel';
+import { createSimilarityPoolNode, loadSimilarityKernelNodeSync } from '../similarity/kernelNode';
+import type { SimilarityPool } from '../similarity/pool';
 import type { TileRequest } from '../similarity/tile';
-import { loadSimilarityKernelNodeSync } from '../similarity/kernelNode';
-
-export interface DistanceEngine {
-  name: string;
-  tile(req: TileRequest, outD: Float32Array, outDstar: Float32Array): void;
-  dispose?(): void;
-}
 
 export interface EngineState {
   psi: Float32Array;
@@ -17,12 +18,87 @@ export interface EngineState {
   weights: Float64Array;
 }
 
-export async function createDistanceEngine(s: EngineState): Promise<DistanceEngine> {
-  const kernel = loadSimilarityKernelNodeSync();
-  kernel.setState({ psi: s.psi, twin: s.twin, weights: s.weights });
-  kernel.warmUp();
+/** Row-major rows × cols views, valid until the engine's next call. */
+export interface EngineResult {
+  D: Float32Array;
+  Dstar: Float32Array;
+  rows: number;
+  cols: number;
+}
+
+export interface DistanceEngine {
+  /** What computes, for the report: `wasm-simd` or `wasm-simd, 2 workers`. */
+  readonly name: string;
+  setState(s: EngineState): void;
+  /**
+   * D and D* of frames 0, step, 2·step, … against each other: n × n and symmetric. Only the
+   * upper triangle is computed; the lower one is copied from it.
+   */
+  square(step: number): Promise<EngineResult>;
+  /** A rectangle of frame pairs (`upper` honoured). */
+  rect(req: TileRequest): Promise<EngineResult>;
+  /**
+   * Maps `bytes` of result memory ahead of time, in parallel with whatever the caller does
+   * meanwhile (the pool's workers do it; a single thread has nothing to overlap with).
+   */
+  reserve(bytes: number): Promise<void>;
+  dispose(): void;
+}
+
+/** Bytes of kernel memory a square result of n frames (and its state) needs. */
+export function squareBytes(n: number, nFrames: number, nJoints: number): number {
+  return 8 * n * n + 16 * nFrames * nJoints + (4 << 20);
+}
+
+/** One kernel on this thread; its memory grows to the largest result and is reused. */
+export function createKernelEngine(kernel: SimilarityKernel = loadSimilarityKernelNodeSync()): DistanceEngine {
+  let frames = 0;
+  let warm = false;
+  const run = (req: TileRequest, symmetric: boolean): EngineResult => {
+    const p = kernel.prepare(symmetric ? { ...req, upper: true } : req);
+    const n = p.rows * p.cols;
+    const ptr = kernel.outputArea(p, 8 * n + 64);
+    const ptrS = ptr + Math.ceil((4 * n) / 64) * 64;
+    kernel.computeRows(p, 0, p.rows, ptr, ptrS, p.cols);
+    if (symmetric) {
+      kernel.mirrorRows(ptr, p.rows);
+      kernel.mirrorRows(ptrS, p.rows);
+    }
+    return { D: kernel.view(ptr, n), Dstar: kernel.view(ptrS, n), rows: p.rows, cols: p.cols };
+  };
   return {
     name: 'wasm-simd',
-    tile: (req, outD, outDstar) => kernel.tile(req, outD, outDstar),
+    setState(s) {
+      kernel.setState({ psi: s.psi, twin: s.twin, weights: s.weights });
+      frames = kernel.nFrames;
+      // The first call into a WASM function compiles it; do that on a small tile.
+      if (!warm) { kernel.warmUp(); warm = true; }
+    },
+    square: async (step) => run({ i0: 0, i1: frames, j0: 0, j1: frames, step }, true),
+    rect: async (req) => run(req, false),
+    reserve: async () => {},
+    dispose() {},
   };
+}
+
+/** A pool of `workers` worker_threads sharing one memory. */
+export async function createPoolEngine(workers: number): Promise<DistanceEngine> {
+  const pool: SimilarityPool = await createSimilarityPoolNode({ workers, shared: true });
+  let frames = 0;
+  return {
+    name: `wasm-simd, ${pool.size} workers`,
+    setState(s) {
+      pool.setState({ psi: s.psi, twin: s.twin, weights: s.weights });
+      frames = s.psi.length / (s.weights.length * 4);
+    },
+    square: (step) => pool.compute({ i0: 0, i1: frames, j0: 0, j1: frames, step }, { symmetric: true, inPlace: true }),
+    rect: (req) => pool.compute(req, { inPlace: true }),
+    reserve: (bytes) => pool.reserve(bytes),
+    dispose: () => pool.dispose(),
+  };
+}
+
+/** `jobs` threads: a pool when more than one, else a kernel on this thread. */
+export async function createDistanceEngine(jobs: number): Promise<DistanceEngine> {
+  return jobs > 1 ? createPoolEngine(jobs) : createKernelEngine();
 }

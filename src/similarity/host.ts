@@ -8,7 +8,6 @@
  */
 import { chunkRowsFor, instantiateFromModule, type PreparedTile, type SimilarityKernel } from './kernel';
 import type { FromWorker, ToWorker } from './messages';
-import { fillLowerFromUpper } from './symmetric';
 
 export interface HostPort {
   post(msg: FromWorker, transfer?: Transferable[]): void;
@@ -87,8 +86,14 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
     let lastReport = performance.now();
     for (let r = r0; r < r1; r += chunk) {
       const e = Math.min(r1, r + chunk);
-      if (msg.out) k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
-      else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
+      if (msg.out) {
+        k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
+        if (msg.mirror) {
+          // Part rows start at out.d; the square matrix starts r0 rows earlier.
+          k.mirrorRows(msg.out.d - r0 * cols * 4, cols, r, e);
+          k.mirrorRows(msg.out.s - r0 * cols * 4, cols, r, e);
+        }
+      } else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
       if (e < r1) {
         await yieldToEvents();
         if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }
@@ -109,14 +114,6 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
     return kernel.memory;
   };
 
-  const fill = (msg: Extract<ToWorker, { type: 'fill' }>) => {
-    const buf = sharedMemory('fill').buffer;
-    const nn = msg.n * msg.n;
-    fillLowerFromUpper(new Float32Array(buf, msg.d, nn), msg.n, msg.r0, msg.r1);
-    fillLowerFromUpper(new Float32Array(buf, msg.s, nn), msg.n, msg.r0, msg.r1);
-    port.post({ type: 'result', id: msg.id, r0: msg.r0, r1: msg.r1 });
-  };
-
   const touch = (msg: Extract<ToWorker, { type: 'touch' }>) => {
     const words = new Int32Array(sharedMemory('touch').buffer);
     const end = Math.min(msg.to, words.byteLength);
@@ -129,7 +126,6 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
       case 'init': enqueue(-1, () => init(msg.memory)); break;
       case 'state': enqueue(-1, () => setState(msg)); break;
       case 'tile': enqueue(msg.id, () => tile(msg)); break;
-      case 'fill': enqueue(msg.id, () => fill(msg)); break;
       case 'touch': enqueue(msg.id, () => touch(msg)); break;
       case 'cancel': cancelled.add(msg.id); break;
       default: port.post({ type: 'error', id: -1, message: `similarity worker: unknown message ${JSON.stringify((msg as { type?: unknown }).type)}` });

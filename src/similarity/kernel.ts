@@ -33,6 +33,7 @@ interface KernelExports {
   packRows(psi: number, J: number, order: number, weights: number, nTerms: number, i0: number, step: number, rows: number, dst: number): void;
   tileRows(rowBuf: number, nAxial: number, nPairs: number, rows: number, colBuf: number, cols: number, outD: number, outS: number, outStride: number, wsum: number, diag: number): void;
   tileRowsD(rowBuf: number, nTerms: number, rows: number, colBuf: number, cols: number, outD: number, outStride: number, wsum: number, diag: number): void;
+  mirrorRows(m: number, n: number, stride: number, r0: number, r1: number): void;
 }
 
 const PAGE = 65536;
@@ -205,7 +206,7 @@ export class SimilarityKernel {
   /**
    * Rows [r0, r1) of a prepared tile straight into memory: D at `outD`, D* at `outS` (0: D
    * only); tile row r lands at out + (r − r0)·outStride floats. Upper requests fill each row
-   * from its first wanted column on (cells further left are left as they were). The kernel is
+   * from its first wanted column on and never write the cells further left. The kernel is
    * called in bands of at most MAX_CHUNK_ROWS rows and one L2-sized panel of columns: short
    * calls pick up V8's optimised code as soon as it exists, and callers wanting cancellation
    * points pass short ranges.
@@ -247,6 +248,20 @@ export class SimilarityKernel {
     const ptr = align64(p.end);
     this.ensure(ptr + bytes);
     return ptr;
+  }
+
+  /**
+   * D and D* are symmetric: copies the upper parts of rows [r0, r1) of the square n × n f32
+   * matrix at `ptr` (this kernel's memory, row stride `stride` floats) into the lower
+   * triangle, M[x][c] = M[c][x] for c in [r0, r1), x > c. Reads those rows only and writes
+   * cells nobody else writes, so each worker mirrors its own rows when it has them; rows
+   * [0, n) fill the whole lower triangle.
+   */
+  mirrorRows(ptr: number, n: number, r0 = 0, r1 = n, stride = n): void {
+    if (ptr % 4 !== 0 || r0 < 0 || r1 > n || ptr + n * stride * 4 > this.memory.buffer.byteLength) {
+      throw new Error(`similarity kernel: mirrorRows of rows [${r0}, ${r1}) of an ${n} × ${n} matrix at ${ptr} is outside the memory`);
+    }
+    if (r1 > r0) this.x.mirrorRows(ptr, n, stride, r0, r1);
   }
 
   /** Float32 view of the kernel's memory (make a new one after the memory grew). */

@@ -4,11 +4,10 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
-import { dirname, join } from 'node:path';
-import { createRequire } from 'node:module';
-import { fileURLToPath, pathToFileURL } from 'node:url';
-import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
+import { fileURLToPath } from 'node:url';
+import { isMainThread, parentPort, workerData } from 'node:worker_threads';
 import { serveSimilarity } from './host';
+import { startModuleWorker } from './moduleWorker';
 import { instantiateFromModule, type KernelState, type SimilarityKernel } from './kernel';
 import { SimilarityPool, type WorkerLike } from './pool';
 import { tileShape, type TileRequest } from './tile';
@@ -79,16 +78,8 @@ export async function createSimilarityPoolNode(opts: { workers?: number; shared?
 const HOST_ROLE = 'similarity-host';
 
 function nodeWorker(): WorkerLike {
-  // The worker runs this very module. Under tsx or vitest it is TypeScript, which a bare
-  // worker cannot load, so the worker first registers tsx's loader when it is there.
-  const self = import.meta.url;
-  let code = `import(${JSON.stringify(self)})`;
-  if (self.endsWith('.ts')) {
-    const tsxRoot = dirname(createRequire(self).resolve('tsx/package.json'));
-    const tsx = pathToFileURL(join(tsxRoot, 'dist', 'esm', 'api', 'index.mjs')).href;
-    code = `import(${JSON.stringify(tsx)}).then((api) => { api.register(); return import(${JSON.stringify(self)}); })`;
-  }
-  const w = new Worker(code, { eval: true, execArgv: [], workerData: { role: HOST_ROLE } });
+  // The worker runs this very module (see the end of this file).
+  const w = startModuleWorker(import.meta.url, { role: HOST_ROLE });
   return {
     postMessage: (m, transfer) => w.postMessage(m, transfer as never),
     addEventListener: (type, listener) => {

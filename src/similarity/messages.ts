@@ -26,14 +26,10 @@ export type ToWorker =
   /**
    * Rows [r0, r1) of the tile `req` (row indices into tileShape(req).rows). Without a shared
    * memory, `reuse` hands back the buffers of the worker's previous result (fresh memory is
-   * slow to fault in).
+   * slow to fault in). `mirror` (shared memory, a square upper request computed in one pass):
+   * after each chunk, copy its rows into the lower triangle (SimilarityKernel.mirrorRows).
    */
-  | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[] }
-  /**
-   * Shared memory only: fill the strict lower triangle of rows [r0, r1) of the square n × n
-   * matrices at byte offsets `d` and `s` from their upper triangles (answered by 'result').
-   */
-  | { type: 'fill'; id: number; d: number; s: number; n: number; r0: number; r1: number }
+  | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[]; mirror?: boolean }
   /**
    * Shared memory only: write every 4 KiB page of bytes [from, to) once (an atomic add of 0,
    * so data there is kept), so the operating system maps them before a result needs them.

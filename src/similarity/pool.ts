@@ -11,7 +11,7 @@
  */
 import { kernelScratchBytes, planTerms } from './kernel';
 import type { FromWorker, SharedOut, ToWorker } from './messages';
-import { fillLowerFromUpper, splitLowerRows } from './symmetric';
+import { fillLowerFromUpper } from './symmetric';
 import { splitRows, tileShape, type TileRequest } from './tile';
 
 export type { TileRequest } from './tile';
@@ -109,8 +109,6 @@ interface Job {
   outS: number;
   symmetric: boolean;
   inPlace: boolean;
-  /** 'fill': the workers copy the upper triangle into the lower one (in place). */
-  phase: 'tiles' | 'fill';
 }
 
 interface Part {
@@ -277,7 +275,7 @@ export class SimilarityPool {
         Dstar: inPlace ? none : out ? out.Dstar.subarray(0, n) : new Float32Array(n),
         resolve, reject, onProgress: opts.onProgress, signal: opts.signal, settled: false,
         passStart: 0, passEnd: 0, partsLeft: 0, rowsFinished: 0, outD: 0, outS: 0,
-        symmetric, inPlace, phase: 'tiles',
+        symmetric, inPlace,
       };
       if (opts.signal) {
         job.onAbort = () => this.abort(job, abortError('similarity request aborted'));
@@ -454,7 +452,8 @@ export class SimilarityPool {
       }
       let msg: ToWorker;
       let transfer: ArrayBuffer[] = [];
-      if (out) msg = { type: 'tile', id: job.id, req: job.req, r0, r1, out };
+      // In place, one pass: each worker mirrors its rows into the lower triangle itself.
+      if (out) msg = { type: 'tile', id: job.id, req: job.req, r0, r1, out, mirror: job.symmetric && job.inPlace };
       else {
         transfer = slot.spare;
         slot.spare = [];
@@ -463,24 +462,6 @@ export class SimilarityPool {
       job.partsLeft++;
       this.outstanding++;
       slot.worker.postMessage(msg, transfer);
-    }
-  }
-
-  /** In place and symmetric: every worker fills a band of the lower triangle. */
-  private startFill(job: Job): void {
-    job.phase = 'fill';
-    const n = job.rows;
-    const bounds = splitLowerRows(n, Math.min(this.slots.length, n));
-    job.partsLeft = 0;
-    for (let k = 0; k + 1 < bounds.length; k++) {
-      const r0 = bounds[k]!;
-      const r1 = bounds[k + 1]!;
-      if (r1 <= r0) continue;
-      const slot = this.slots[k]!;
-      slot.part = { job, r0, r1, rowsDone: 0 };
-      job.partsLeft++;
-      this.outstanding++;
-      slot.worker.postMessage({ type: 'fill', id: job.id, d: job.outD, s: job.outS, n, r0, r1 } satisfies ToWorker, []);
     }
   }
 
@@ -515,7 +496,7 @@ export class SimilarityPool {
         if (msg.type === 'error') {
           if (!job.settled) this.abort(job, new Error(msg.message));
         } else if (msg.type === 'result' && !job.settled) {
-          if (job.phase === 'tiles') job.rowsFinished += part.r1 - part.r0;
+          job.rowsFinished += part.r1 - part.r0;
           if (msg.D && msg.Dstar) {
             job.D.set(msg.D, msg.r0 * job.cols);
             job.Dstar.set(msg.Dstar, msg.r0 * job.cols);
@@ -545,10 +526,6 @@ export class SimilarityPool {
 
   private finishPass(job: Job): void {
     const cols = job.cols;
-    if (job.phase === 'fill') {
-      this.resolveJob(job);
-      return;
-    }
     if (this.memory && !job.inPlace) {
       const n = (job.passEnd - job.passStart) * cols;
       const buf = this.memory.buffer;
@@ -564,11 +541,7 @@ export class SimilarityPool {
       }
       return;
     }
-    if (job.symmetric && job.inPlace && job.rows > 1) {
-      this.startFill(job);
-      return;
-    }
-    if (job.symmetric) {
+    if (job.symmetric && !job.inPlace) {
       fillLowerFromUpper(job.D, job.rows);
       fillLowerFromUpper(job.Dstar, job.rows);
     }

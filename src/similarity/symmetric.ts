@@ -10,8 +10,8 @@ const BLOCK = 32;
 /**
  * Fills the strict lower triangle of rows [r0, r1) of a square n × n row-major matrix
  * (row stride `stride`, default n) from its upper triangle: M[r][c] = M[c][r] for c < r.
- * Reads rows 0 .. r1 − 1 of the upper triangle, so several workers can each fill a band of
- * rows once every upper row is written.
+ * Plain TypeScript, for arrays outside the kernel's memory (SimilarityKernel.mirrorRows does
+ * the same inside it, about 4× faster).
  */
 export function fillLowerFromUpper(M: Float32Array, n: number, r0 = 0, r1 = n, stride = n): void {
   if (r1 > n || r0 < 0) throw new RangeError(`fillLowerFromUpper: rows [${r0}, ${r1}) outside 0..${n}`);
@@ -26,15 +26,4 @@ export function fillLowerFromUpper(M: Float32Array, n: number, r0 = 0, r1 = n, s
       }
     }
   }
-}
-
-/**
- * Splits rows [0, n) into `parts` bands with about equal lower-triangle work (row r has r
- * cells to fill): parts + 1 boundaries.
- */
-export function splitLowerRows(n: number, parts: number): number[] {
-  const b = [0];
-  for (let k = 1; k < parts; k++) b.push(Math.max(b[k - 1]!, Math.round(n * Math.sqrt(k / parts))));
-  b.push(n);
-  return b;
 }

@@ -25,8 +25,9 @@
 // V8 rebuild its mask every time (three instructions instead of one).
 //
 // Upper triangle: `diag` is the column of row 0's first wanted cell (row r wants columns
-// ≥ diag + r); whole blocks of four columns before it are skipped and their cells left as they
-// were. A very negative diag computes whole rows.
+// ≥ diag + r). Blocks of four columns before it are skipped and the cells before it are never
+// written (another worker may be filling them in from the other half). A very negative diag
+// computes whole rows.
 //
 // No allocation here: the host lays out memory and passes pointers, so several instances
 // (one per worker) can share one imported memory.
@@ -94,12 +95,22 @@ export function packRows(psi: usize, J: i32, order: usize, weights: usize, nTerm
   }
 }
 
-// Stores the first `n` (1..3) lanes of v at p.
+// Stores lanes [from, to) of v at p (lane k at p + 4k), one 4-byte store each: an edge block of
+// a row (left of its first wanted column, or past the tile's last column) must not touch the
+// cells it does not own, which another worker may be writing.
 // @ts-ignore: decorator
-@inline function storeLanes(p: usize, v: v128, n: i32): void {
-  v128.store32_lane(p, v, 0);
-  if (n > 1) v128.store32_lane(p, v, 1, 4);
-  if (n > 2) v128.store32_lane(p, v, 2, 8);
+@inline function storeRange(p: usize, v: v128, from: i32, to: i32): void {
+  if (from <= 0 && to > 0) v128.store32_lane(p, v, 0);
+  if (from <= 1 && to > 1) v128.store32_lane(p, v, 1, 4);
+  if (from <= 2 && to > 2) v128.store32_lane(p, v, 2, 8);
+  if (from <= 3 && to > 3) v128.store32_lane(p, v, 3, 12);
+}
+
+// One output block: whole when it can be, else lanes [from, to).
+// @ts-ignore: decorator
+@inline function storeBlock(p: usize, v: v128, from: i32, to: i32): void {
+  if (from <= 0 && to >= 4) v128.store(p, v);
+  else storeRange(p, v, from, to);
 }
 
 // The dot of a broadcast row quaternion at `a` with four column frames (components c0..c3).
@@ -146,6 +157,8 @@ export function tileRows(rowBuf: usize, nAxial: i32, nPairs: i32, rows: i32, col
     const od0 = outD + <usize>r * strideBytes;
     const os0 = outS + <usize>r * strideBytes;
     const b0 = firstBlock(diag, r);
+    // Wanted cells of the first block start at lane `lead` (0 for whole rows).
+    const lead = diag + r - (b0 << 2);
     let col = colBuf + <usize>b0 * blockBytes;
     for (let b = b0; b < nBlocks; b++) {
       let d0 = f32x4.splat(0);
@@ -178,13 +191,10 @@ export function tileRows(rowBuf: usize, nAxial: i32, nPairs: i32, rows: i32, col
         off = -off;
       }
       const o = <usize>b << 4;
-      if (b < full) {
-        v128.store(od0 + o, f32x4.sub(W, d0));
-        v128.store(os0 + o, f32x4.sub(W, s0));
-      } else {
-        storeLanes(od0 + o, f32x4.sub(W, d0), rem);
-        storeLanes(os0 + o, f32x4.sub(W, s0), rem);
-      }
+      const from = b == b0 ? lead : 0;
+      const to = b < full ? 4 : rem;
+      storeBlock(od0 + o, f32x4.sub(W, d0), from, to);
+      storeBlock(os0 + o, f32x4.sub(W, s0), from, to);
     }
   }
 }
@@ -207,6 +217,8 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
     const od0 = outD + <usize>r * strideBytes;
     const od1 = od0 + strideBytes;
     const b0 = firstBlock(diag, r);
+    // Wanted cells of the first block start at lane `lead` (0 for whole rows).
+    const lead = diag + r - (b0 << 2);
     let col = colBuf + <usize>b0 * blockBytes;
     for (let b = b0; b < nBlocks; b++) {
       let d0 = f32x4.splat(0);
@@ -225,19 +237,17 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
         p1 += 16;
       }
       const o = <usize>b << 4;
-      if (b < full) {
-        v128.store(od0 + o, f32x4.sub(W, d0));
-        v128.store(od1 + o, f32x4.sub(W, d1));
-      } else {
-        storeLanes(od0 + o, f32x4.sub(W, d0), rem);
-        storeLanes(od1 + o, f32x4.sub(W, d1), rem);
-      }
+      const to = b < full ? 4 : rem;
+      storeBlock(od0 + o, f32x4.sub(W, d0), b == b0 ? lead : 0, to);
+      storeBlock(od1 + o, f32x4.sub(W, d1), b == b0 ? lead + 1 : 0, to);
     }
   }
   if (r < rows) {
     const a0 = rowBuf + <usize>r * rowBytes;
     const od0 = outD + <usize>r * strideBytes;
     const b0 = firstBlock(diag, r);
+    // Wanted cells of the first block start at lane `lead` (0 for whole rows).
+    const lead = diag + r - (b0 << 2);
     let col = colBuf + <usize>b0 * blockBytes;
     for (let b = b0; b < nBlocks; b++) {
       let d0 = f32x4.splat(0);
@@ -252,8 +262,64 @@ export function tileRowsD(rowBuf: usize, nTerms: i32, rows: i32, colBuf: usize, 
         p0 += 16;
       }
       const o = <usize>b << 4;
-      if (b < full) v128.store(od0 + o, f32x4.sub(W, d0));
-      else storeLanes(od0 + o, f32x4.sub(W, d0), rem);
+      storeBlock(od0 + o, f32x4.sub(W, d0), b == b0 ? lead : 0, b < full ? 4 : rem);
     }
   }
+}
+
+// The four rows a, b, c, d of a 4 × 4 block, transposed: lane k of output row m is lane m of
+// input row k.
+// @ts-ignore: decorator
+@inline function storeTransposed(dst: usize, dstStride: usize, a: v128, b: v128, c: v128, d: v128): void {
+  const t0 = v128.shuffle<i32>(a, b, 0, 4, 1, 5);
+  const t1 = v128.shuffle<i32>(a, b, 2, 6, 3, 7);
+  const t2 = v128.shuffle<i32>(c, d, 0, 4, 1, 5);
+  const t3 = v128.shuffle<i32>(c, d, 2, 6, 3, 7);
+  v128.store(dst, v128.shuffle<i32>(t0, t2, 0, 1, 4, 5));
+  v128.store(dst + dstStride, v128.shuffle<i32>(t0, t2, 2, 3, 6, 7));
+  v128.store(dst + 2 * dstStride, v128.shuffle<i32>(t1, t3, 0, 1, 4, 5));
+  v128.store(dst + 3 * dstStride, v128.shuffle<i32>(t1, t3, 2, 3, 6, 7));
+}
+
+/** Tile edge of the blocked transpose in mirrorRows: two 32 × 32 float tiles stay in L1. */
+const MIRROR_TILE = 32;
+
+/**
+ * D and D* are symmetric: copies the upper parts of rows [r0, r1) of the square n × n f32
+ * matrix at `m` (row stride `stride` floats) into the lower triangle, M[x][c] = M[c][x] for
+ * c in [r0, r1) and x > c. It reads only those rows and writes only lower cells of later rows,
+ * which nobody else writes, so a worker can mirror its rows as soon as it has computed them.
+ * 4 × 4 blocks are transposed with shuffles, inside 32 × 32 tiles.
+ */
+export function mirrorRows(m: usize, n: i32, stride: i32, r0: i32, r1: i32): void {
+  const sb = <usize>stride << 2;
+  for (let C = r0; C < r1; C += MIRROR_TILE) {
+    const cEnd = min(r1, C + MIRROR_TILE);
+    for (let X = C; X < n; X += MIRROR_TILE) {
+      const xEnd = min(n, X + MIRROR_TILE);
+      // Source rows c .. c + 3 at a time; destination rows x > c.
+      let c = C;
+      for (; c + 4 <= cEnd; c += 4) {
+        let x = max(X, c + 1);
+        // Rows that cross the diagonal of this group of four: cell by cell.
+        for (; x < xEnd && x < c + 4; x++) mirrorCells(m, sb, x, c, x);
+        for (; x + 4 <= xEnd; x += 4) {
+          const src = m + <usize>c * sb + (<usize>x << 2);
+          storeTransposed(m + <usize>x * sb + (<usize>c << 2), sb,
+            v128.load(src), v128.load(src + sb), v128.load(src + 2 * sb), v128.load(src + 3 * sb));
+        }
+        for (; x < xEnd; x++) mirrorCells(m, sb, x, c, c + 4);
+      }
+      for (; c < cEnd; c++) {
+        for (let x = max(X, c + 1); x < xEnd; x++) mirrorCells(m, sb, x, c, c + 1);
+      }
+    }
+  }
+}
+
+// M[x][c] = M[c][x] for columns c in [c0, c1).
+// @ts-ignore: decorator
+@inline function mirrorCells(m: usize, sb: usize, x: i32, c0: i32, c1: i32): void {
+  const row = m + <usize>x * sb;
+  for (let c = c0; c < c1; c++) store<f32>(row + (<usize>c << 2), load<f32>(m + <usize>c * sb + (<usize>x << 2)));
 }
