@@ -31,26 +31,38 @@ function now(): number {
 }
 
 /**
- * The engine for `--jobs` threads, started at once so its workers load while the file is
- * parsed; a pool that cannot start falls back to one thread.
+ * Below this many computed pairs one thread is quicker than starting a pool of workers (each
+ * worker loads the kernel and its modules: a few hundred milliseconds).
  */
-function startEngine(args: AnalyzeArgs, log: Log): Promise<DistanceEngine> {
-  const jobs = args.jobs ?? availableParallelism();
+const POOL_MIN_PAIRS = 2_000_000;
+
+/**
+ * The engine, started at once so its workers load while the file is parsed: `--jobs` threads,
+ * by default one per core when the estimated work is worth it. A pool that cannot start
+ * falls back to one thread.
+ */
+function startEngine(args: AnalyzeArgs, pairs: number | null, log: Log): Promise<DistanceEngine> {
+  const jobs = args.jobs ?? (pairs === null || pairs >= POOL_MIN_PAIRS ? availableParallelism() : 1);
   return createDistanceEngine(jobs).catch((e: unknown) => {
     log(`worker pool unavailable (${e instanceof Error ? e.message : String(e)}): computing on one thread`);
     return createKernelEngine();
   });
 }
 
-/** Maps the overview's memory in the pool's workers while the main thread parses. */
-function reserveForFile(engine: Promise<DistanceEngine>, path: string, args: AnalyzeArgs): void {
+/** Frames used of a file, estimated before parsing it (null: unknown). */
+function usedFramesEstimate(path: string, args: AnalyzeArgs): number | null {
   const frames = estimateFrames(path);
-  if (!frames) return;
+  if (!frames) return null;
   const first = args.from ?? 1;
   const last = Math.min(frames, args.to ?? frames);
-  const used = Math.max(1, Math.ceil((last - first + 1) / args.step));
+  return Math.max(1, Math.ceil((last - first + 1) / args.step));
+}
+
+/** Pairs the kernel will compute for one file: the overview's upper triangle, and the NPY's. */
+function pairsEstimate(used: number | null, args: AnalyzeArgs): number | null {
+  if (used === null) return null;
   const n = Math.ceil(used / overviewStep(used));
-  void engine.then((e) => e.reserve(squareBytes(n, used, 15))).catch(() => {});
+  return (n * n) / 2 + (args.npy && n < used ? (used * used) / 2 : 0);
 }
 
 function loadMain(args: AnalyzeArgs, log: Log): Promise<LoadedClip> {
@@ -61,8 +73,13 @@ function loadMain(args: AnalyzeArgs, log: Log): Promise<LoadedClip> {
 
 export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promise<AnalyzeResult> {
   const timings: Record<string, number> = {};
-  const engineStart = startEngine(args, log);
-  reserveForFile(engineStart, (args.bvh ?? args.amc)!, args);
+  const used = usedFramesEstimate((args.bvh ?? args.amc)!, args);
+  const engineStart = startEngine(args, pairsEstimate(used, args), log);
+  if (used !== null) {
+    // The pool's workers map the overview's memory while this thread parses.
+    const n = Math.ceil(used / overviewStep(used));
+    void engineStart.then((e) => e.reserve(squareBytes(n, used, 15))).catch(() => {});
+  }
   let engine: DistanceEngine | null = null;
   try {
     let t = now();
@@ -95,14 +112,22 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
     if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
     return { report };
   } finally {
-    (engine ?? (await engineStart.catch(() => null)))?.dispose();
+    stopEngine(engine, engineStart);
   }
+}
+
+/** Disposes the engine, or the one still starting once it has (a bad file fails fast). */
+function stopEngine(engine: DistanceEngine | null, starting: Promise<DistanceEngine>): void {
+  if (engine) engine.dispose();
+  else void starting.then((e) => e.dispose(), () => {});
 }
 
 /** Two recordings against each other: the rectangle, its picture and matrices, the warp. */
 export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): Promise<AnalyzeResult> {
   const timings: Record<string, number> = {};
-  const engineStart = startEngine(args, log);
+  const nA = usedFramesEstimate((args.bvh ?? args.amc)!, args);
+  const nB = usedFramesEstimate((args.compareBvh ?? args.compareAmc)!, args);
+  const engineStart = startEngine(args, nA === null || nB === null ? null : nA * nB * (args.npy ? 2 : 1), log);
   let engine: DistanceEngine | null = null;
   try {
     let t = now();
@@ -122,7 +147,7 @@ export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): P
     if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
     return { report };
   } finally {
-    (engine ?? (await engineStart.catch(() => null)))?.dispose();
+    stopEngine(engine, engineStart);
   }
 }
 

@@ -11,7 +11,7 @@ import { closeSync, openSync, writeSync } from 'node:fs';
 import { npyHeader } from '../similarity/npy';
 import type { DistanceEngine, EngineResult } from './engine';
 
-/** Bytes of D + D* per band. */
+/** Bytes of D + D* per band (default). */
 const BAND_BYTES = 64 << 20;
 
 function bytesOf(a: Float32Array, from: number, length: number): Uint8Array {
@@ -44,8 +44,8 @@ export function writeWholeNpy(pathD: string, pathDs: string, m: EngineResult): P
 }
 
 /** D and D* of the engine's N frames against each other, from the upper triangle only. */
-export function writeSymmetricNpy(pathD: string, pathDs: string, N: number, engine: DistanceEngine): Promise<void> {
-  const band = Math.max(1, Math.min(N, Math.floor(BAND_BYTES / (8 * Math.max(1, N)))));
+export function writeSymmetricNpy(pathD: string, pathDs: string, N: number, engine: DistanceEngine, bandBytes = BAND_BYTES): Promise<void> {
+  const band = Math.max(1, Math.min(N, Math.floor(bandBytes / (8 * Math.max(1, N)))));
   // Transposed band: row c of the file gets band's column c (length ≤ band).
   const tD = new Float32Array(band * N);
   const tS = new Float32Array(band * N);
@@ -90,10 +90,10 @@ function transposeBand(M: Float32Array, rows: number, cols: number, out: Float32
 }
 
 /** A rows × cols rectangle (`req` rows [i0, i1), columns [j0, j1)), rows in order. */
-export function writeRectNpy(pathD: string, pathDs: string, req: { i0: number; i1: number; j0: number; j1: number }, engine: DistanceEngine): Promise<void> {
+export function writeRectNpy(pathD: string, pathDs: string, req: { i0: number; i1: number; j0: number; j1: number }, engine: DistanceEngine, bandBytes = BAND_BYTES): Promise<void> {
   const rows = req.i1 - req.i0;
   const cols = req.j1 - req.j0;
-  const band = Math.max(1, Math.min(rows, Math.floor(BAND_BYTES / (8 * Math.max(1, cols)))));
+  const band = Math.max(1, Math.min(rows, Math.floor(bandBytes / (8 * Math.max(1, cols)))));
   return withFiles(pathD, pathDs, [rows, cols], async (fd, fds) => {
     for (let r0 = 0; r0 < rows; r0 += band) {
       const r1 = Math.min(rows, r0 + band);
