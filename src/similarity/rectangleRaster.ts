@@ -47,13 +47,24 @@ export function rasterRectangle(
     }
   }
   if (path) {
-    for (let k = 0; k < path.a.length; k++) {
-      const px = Math.min(width - 1, Math.floor(((path.a[k]! + 0.5) / cols) * width));
-      const py = height - 1 - Math.min(height - 1, Math.floor(((path.b[k]! + 0.5) / rows) * height));
-      const o = (py * width + px) * 4;
+    // Cell centres joined by straight segments, so the path is unbroken at any scale.
+    const at = (k: number): [number, number] => [
+      Math.min(width - 1, Math.floor(((path.a[k]! + 0.5) / cols) * width)),
+      height - 1 - Math.min(height - 1, Math.floor(((path.b[k]! + 0.5) / rows) * height)),
+    ];
+    const plot = (x: number, y: number) => {
+      const o = (y * width + x) * 4;
       rgba[o] = 255;
       rgba[o + 1] = 255;
       rgba[o + 2] = 0;
+    };
+    let [x0, y0] = at(0);
+    plot(x0, y0);
+    for (let k = 1; k < path.a.length; k++) {
+      const [x1, y1] = at(k);
+      const n = Math.max(Math.abs(x1 - x0), Math.abs(y1 - y0));
+      for (let t = 1; t <= n; t++) plot(Math.round(x0 + ((x1 - x0) * t) / n), Math.round(y0 + ((y1 - y0) * t) / n));
+      [x0, y0] = [x1, y1];
     }
   }
   return { width, height, rgba };

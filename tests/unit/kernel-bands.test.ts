@@ -9,7 +9,12 @@ import { parseAmc } from '../../src/mocap/amc';
 import { parseAsf } from '../../src/mocap/asf';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState, mirrorState, selectFrames } from '../../src/mocap/state';
-import { createKernelEngine } from '../../src/cli/engine';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { createKernelEngine, createPoolEngine } from '../../src/cli/engine';
+import { writeRectNpy, writeSymmetricNpy } from '../../src/cli/npyWriter';
+import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
 import { createSimilarityPoolNode, loadSimilarityKernelNode } from '../../src/similarity/kernelNode';
 import type { SimilarityPool } from '../../src/similarity/pool';
@@ -226,6 +231,45 @@ describe('the pool: symmetric and in-place results', () => {
     const after = await pool.compute({ i0: 0, i1: N, j0: 0, j1: N }, { symmetric: true, inPlace: true });
     expect(Float32Array.from(after.D)).toEqual(before.D);
     expect(Float32Array.from(after.Dstar)).toEqual(before.Dstar);
+  });
+});
+
+describe('NPY files streamed in bands', () => {
+  it('the symmetric writer computes upper bands only and still writes every cell of the full matrices', async () => {
+    const N = 157;
+    const st = { psi: randomPsi(N, 15, 12), twin: TWIN15, weights: EQUAL15 };
+    const ref = reference(st, { i0: 0, i1: N, j0: 0, j1: N });
+    const dir = mkdtempSync(join(tmpdir(), 'pp-npy-'));
+    for (const engine of [createKernelEngine(), await createPoolEngine(2)]) {
+      engine.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
+      const asked: TileRequest[] = [];
+      const spy = { ...engine, rect: (req: TileRequest) => { asked.push(req); return engine.rect(req); } };
+      // 10 rows per band: 16 bands, the last one short.
+      await writeSymmetricNpy(join(dir, 'D.npy'), join(dir, 'S.npy'), N, spy, 10 * 8 * N);
+      engine.dispose();
+      expect(asked).toHaveLength(16);
+      for (const r of asked) expect(r).toMatchObject({ j0: r.i0, j1: N, upper: true });
+      const D = decodeNpy(readFileSync(join(dir, 'D.npy')));
+      const S = decodeNpy(readFileSync(join(dir, 'S.npy')));
+      expect(D.shape).toEqual([N, N]);
+      expect(maxDiff(D.data, ref.D)).toBeLessThan(TOL);
+      expect(maxDiff(S.data, ref.Dstar)).toBeLessThan(TOL);
+    }
+  });
+
+  it('the rectangle writer writes rows in order, band after band', async () => {
+    const N = 90;
+    const st = { psi: randomPsi(N, 15, 13), twin: TWIN15, weights: EQUAL15 };
+    const req = { i0: 60, i1: 90, j0: 0, j1: 50 };
+    const ref = reference(st, req);
+    const dir = mkdtempSync(join(tmpdir(), 'pp-npy-'));
+    const engine = createKernelEngine();
+    engine.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
+    await writeRectNpy(join(dir, 'D.npy'), join(dir, 'S.npy'), req, engine, 7 * 8 * 50);
+    const D = decodeNpy(readFileSync(join(dir, 'D.npy')));
+    expect(D.shape).toEqual([30, 50]);
+    expect(maxDiff(D.data, ref.D)).toBeLessThan(TOL);
+    expect(maxDiff(decodeNpy(readFileSync(join(dir, 'S.npy'))).data, ref.Dstar)).toBeLessThan(TOL);
   });
 });
 
