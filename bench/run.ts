@@ -1,14 +1,17 @@
 /**
  * `npm run bench`: throughput of D + D* (TS reference, WASM on one thread, the worker pool on
- * Node worker_threads with the same .wasm) for N = 2000, 5000, 10000, and AMC parse speed, all
- * in one process on the same data. Ratios matter more than absolute numbers: the machine is
- * shared. The last line is the one-thread WASM/reference speedup.
+ * Node worker_threads with the same .wasm) for N = 2000, 5000, 10000; D alone; the upper
+ * triangle mirrored; the pool of 2 workers against one thread; the CLI's end-to-end similarity
+ * stage in a fresh process; and AMC parse speed. Ratios matter more than absolute numbers: the
+ * machine is shared. The last line is the one-thread WASM/reference speedup.
  *
- * Outputs are written into reused buffers: fresh memory's page faults would otherwise be what
- * is measured (on this machine about 2.5 ms per MB, more than the kernel needs to fill it).
+ * Kernel outputs are written in place into memory reused from run to run: fresh memory's page
+ * faults would otherwise be what is measured (on this machine about 3 ms per MB, more than the
+ * kernel needs to fill it). The CLI figure is the opposite: a first run, faults and all.
  */
-import { existsSync, readFileSync } from 'node:fs';
-import { availableParallelism, cpus } from 'node:os';
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { availableParallelism, cpus, loadavg, tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { AmcParser, parseAmc } from '../src/mocap/amc';
@@ -16,6 +19,8 @@ import { parseAsf } from '../src/mocap/asf';
 import { clipFromAmc } from '../src/mocap/clip';
 import { bodyState, mirrorState } from '../src/mocap/state';
 import { createSimilarityPoolNode, loadSimilarityKernelNodeSync } from '../src/similarity/kernelNode';
+import type { SimilarityKernel } from '../src/similarity/kernel';
+import type { SimilarityPool } from '../src/similarity/pool';
 import { distanceTileReference } from '../src/similarity/reference';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
@@ -24,8 +29,10 @@ const HAS_DATA = existsSync(join(DATA, 'cmu', 'amc'));
 const SIZES = [2000, 5000, 10000];
 /** Pairs the reference computes per size at most; larger sizes run a subset of rows. */
 const REFERENCE_PAIRS = 4_000_000;
-/** Rows per kernel band (reused output buffers) and per pool request. */
+/** Rows per kernel band (reused output memory) and per pool request. */
 const BAND_PAIRS = 4_000_000;
+/** The CLI's case: CMU 135_02 at --step 2 (2601 frames, 60 fps). */
+const CLI_TRIAL = { asf: '135.asf', amc: '135_02.amc', step: 2 };
 
 const log = (s = '') => process.stdout.write(s + '\n');
 const fmtM = (pairsPerSec: number) => `${(pairsPerSec / 1e6).toFixed(1)} M`;
@@ -98,15 +105,54 @@ interface Row {
   N: number;
   ref: number;
   refNote: string;
+  /** One thread, D + D* over the full rectangle. */
   wasm: number;
+  /** One thread, D alone. */
   wasmD: number;
+  /** One thread, the upper triangle mirrored into the lower: ordered pairs delivered per second. */
+  wasmSym: number;
+  /** The pool, all cores, D + D*, full rectangle. */
   pool: number;
+  /** A pool of 2 workers, same work. */
+  pool2: number;
+}
+
+/**
+ * One thread over the whole N × N in bands of rows written in place into the kernel's memory
+ * (reused from band to band): D + D* (withStar) or D alone; `symmetric`: the upper triangle and
+ * its mirror, as the CLI computes a clip's overview.
+ */
+function runKernel(kernel: SimilarityKernel, N: number, withStar: boolean, symmetric = false): void {
+  const band = Math.max(2, Math.floor(BAND_PAIRS / N));
+  if (symmetric) {
+    const p = kernel.prepare({ i0: 0, i1: N, j0: 0, j1: N, upper: true });
+    const ptr = kernel.outputArea(p, 8 * N * N + 64);
+    const ptrS = ptr + Math.ceil((4 * N * N) / 64) * 64;
+    for (let r = 0; r < N; r += band) {
+      const e = Math.min(N, r + band);
+      kernel.computeRows(p, r, e, ptr + r * N * 4, ptrS + r * N * 4, N);
+      kernel.mirrorRows(ptr, N, r, e);
+      kernel.mirrorRows(ptrS, N, r, e);
+    }
+    return;
+  }
+  const p = kernel.prepare({ i0: 0, i1: N, j0: 0, j1: N });
+  const ptr = kernel.outputArea(p, 8 * band * N + 64);
+  const ptrS = ptr + Math.ceil((4 * band * N) / 64) * 64;
+  for (let r = 0; r < N; r += band) kernel.computeRows(p, r, Math.min(N, r + band), ptr, withStar ? ptrS : 0, N);
+}
+
+/** The pool over the whole N × N in requests of ≤ BAND_PAIRS, results in place. */
+async function runPool(pool: SimilarityPool, N: number): Promise<void> {
+  const reqRows = Math.max(2, Math.floor(BAND_PAIRS / N));
+  for (let r = 0; r < N; r += reqRows) await pool.compute({ i0: r, i1: Math.min(N, r + reqRows), j0: 0, j1: N }, { inPlace: true });
 }
 
 async function similarityBench(): Promise<{ rows: Row[]; source: string; workers: number }> {
   const all = makeState(Math.max(...SIZES));
   const workers = Math.max(1, availableParallelism());
   const pool = await createSimilarityPoolNode({ workers, shared: true });
+  const pool2 = workers === 2 ? pool : await createSimilarityPoolNode({ workers: 2, shared: true });
   const kernel = loadSimilarityKernelNodeSync();
   const rows: Row[] = [];
   try {
@@ -125,37 +171,77 @@ async function similarityBench(): Promise<{ rows: Row[]; source: string; workers
       const tRef = best(2, () => distanceTileReference(psi64, mirror, all.weights, { i0: 0, i1: refRows, j0: 0, j1: N }, refD, refS));
       const ref = (refRows * N) / tRef;
 
-      // WASM, one thread: the whole N × N in bands of rows through reused buffers.
+      // WASM, one thread (the first runs map the output memory and compile the kernel).
       kernel.setState({ psi: psi32, twin: all.twin, weights: all.weights });
       kernel.warmUp();
-      const band = Math.max(2, Math.floor(BAND_PAIRS / N));
-      const bandD = new Float32Array(band * N).fill(0);
-      const bandS = new Float32Array(band * N).fill(0);
-      const full = { i0: 0, i1: N, j0: 0, j1: N };
-      const runWasm = (withStar: boolean) => {
-        const p = kernel.prepare(full);
-        for (let r = 0; r < N; r += band) kernel.computeRowsInto(p, r, Math.min(N, r + band), bandD, withStar ? bandS : null, 0);
-      };
-      runWasm(true);
-      const wasm = pairs / best(3, () => runWasm(true));
-      const wasmD = pairs / best(3, () => runWasm(false));
+      runKernel(kernel, N, true, true);
+      runKernel(kernel, N, true);
+      const wasm = pairs / best(3, () => runKernel(kernel, N, true));
+      const wasmD = pairs / best(3, () => runKernel(kernel, N, false));
+      const wasmSym = pairs / best(3, () => runKernel(kernel, N, true, true));
 
-      // The pool on worker_threads, shared memory: requests of ≤ BAND_PAIRS rows, reused outputs.
-      pool.setState({ psi: psi32, twin: all.twin, weights: all.weights });
-      const reqRows = Math.max(2, Math.floor(BAND_PAIRS / N));
-      const out = { D: new Float32Array(reqRows * N).fill(0), Dstar: new Float32Array(reqRows * N).fill(0) };
-      const runPool = async () => {
-        for (let r = 0; r < N; r += reqRows) await pool.compute({ i0: r, i1: Math.min(N, r + reqRows), j0: 0, j1: N }, { out });
+      // The pools on worker_threads, shared memory, results in place.
+      const poolRate = async (p: SimilarityPool) => {
+        p.setState({ psi: psi32, twin: all.twin, weights: all.weights });
+        await runPool(p, N);
+        return pairs / (await bestAsync(3, () => runPool(p, N)));
       };
-      await runPool();
-      const poolRate = pairs / (await bestAsync(3, runPool));
+      const rate = await poolRate(pool);
+      const rate2 = pool2 === pool ? rate : await poolRate(pool2);
 
-      rows.push({ N, ref, refNote: refRows < N ? `${refRows} of ${N} rows, extrapolated` : 'all rows', wasm, wasmD, pool: poolRate });
+      rows.push({ N, ref, refNote: refRows < N ? `${refRows} of ${N} rows, extrapolated` : 'all rows', wasm, wasmD, wasmSym, pool: rate, pool2: rate2 });
     }
   } finally {
     pool.dispose();
+    if (pool2 !== pool) pool2.dispose();
   }
   return { rows, source: all.source, workers };
+}
+
+interface CliFigure {
+  frames: number;
+  /** timings.similarity_ms of a fresh `npm run analyze` process. */
+  ms: number;
+  kernel: string;
+}
+
+/** The CLI's similarity stage as a user meets it: a fresh process, its first (and only) run. */
+function cliRun(jobs: number | null): CliFigure | null {
+  if (!HAS_DATA) return null;
+  const out = join(mkdtempSync(join(tmpdir(), 'pp-bench-')), 'r.json');
+  const args = ['--import', 'tsx', join(ROOT, 'src/cli/analyze.ts'),
+    '--asf', join(DATA, 'cmu', 'asf', CLI_TRIAL.asf), '--amc', join(DATA, 'cmu', 'amc', CLI_TRIAL.amc),
+    '--step', String(CLI_TRIAL.step), '--json', out, '--quiet', ...(jobs ? ['--jobs', String(jobs)] : [])];
+  const r = spawnSync(process.execPath, args, { cwd: ROOT, encoding: 'utf8' });
+  if (r.status !== 0) throw new Error(`bench: the CLI failed: ${r.stderr}`);
+  const j = JSON.parse(readFileSync(out, 'utf8')) as { framesUsed: number; overviewStep: number; kernel: string; timings: { similarity_ms: number } };
+  return { frames: Math.ceil(j.framesUsed / j.overviewStep), ms: j.timings.similarity_ms, kernel: j.kernel };
+}
+
+/** Best of `reps` fresh CLI processes (the machine is shared: the best is the least disturbed). */
+function cliBench(jobs: number | null, reps = 3): CliFigure | null {
+  let bestRun: CliFigure | null = null;
+  for (let k = 0; k < reps; k++) {
+    const r = cliRun(jobs);
+    if (r && (!bestRun || r.ms < bestRun.ms)) bestRun = r;
+  }
+  return bestRun;
+}
+
+/** The one-thread kernel's steady rate (D + D*, full rectangle, warm) on the CLI's frames. */
+function kernelOnCliFrames(): { N: number; rate: number } | null {
+  if (!HAS_DATA) return null;
+  const sk = parseAsf(readFileSync(join(DATA, 'cmu', 'asf', CLI_TRIAL.asf), 'utf8'), CLI_TRIAL.asf);
+  const st = bodyState(clipFromAmc(sk, parseAmc(readFileSync(join(DATA, 'cmu', 'amc', CLI_TRIAL.amc), 'utf8'), sk, CLI_TRIAL.amc)));
+  const J = st.joints.length;
+  const N = Math.ceil(st.nFrames / CLI_TRIAL.step);
+  const psi = new Float32Array(N * J * 4);
+  for (let f = 0; f < N; f++) psi.set(st.psi.subarray(f * CLI_TRIAL.step * J * 4, (f * CLI_TRIAL.step + 1) * J * 4), f * J * 4);
+  const kernel = loadSimilarityKernelNodeSync();
+  kernel.setState({ psi, twin: st.twin, weights: st.weights });
+  kernel.warmUp();
+  runKernel(kernel, N, true);
+  return { N, rate: (N * N) / best(5, () => runKernel(kernel, N, true)) };
 }
 
 /** AMC parse speed on a large text made of a real trial's frames repeated (renumbered). */
@@ -189,29 +275,56 @@ function amcBench(): { mbps: number; mb: number; note: string } | null {
 
 async function main(): Promise<void> {
   const cpu = cpus()[0]?.model ?? 'unknown CPU';
-  log(`Performance Physics bench — Node ${process.version}, ${cpu}, ${availableParallelism()} cores`);
+  const load = loadavg().map((x) => x.toFixed(2)).join(' ');
+  log(`Performance Physics bench — Node ${process.version}, ${cpu}, ${availableParallelism()} cores, load average ${load} at the start`);
   const { rows, source, workers } = await similarityBench();
   log('');
-  log('D + D* together over the full N × N rectangle (every ordered pair), pairs per second (best of 3; TS reference best of 2)');
-  log(`Ψ: ${source}, 15 joints`);
-  const head = ['N', 'TS reference', 'WASM 1 thread', `pool ${workers} workers (shared)`, 'wasm/ref', 'pool/wasm', 'WASM D only'];
+  log('D + D* over the full N × N rectangle (every ordered pair), pairs per second (best of 3; TS reference best of 2)');
+  log(`Ψ: ${source}, 15 joints; WASM results written in place into reused memory`);
+  const head = ['N', 'TS reference', 'WASM 1 thread', 'WASM D only', 'D+D* / D', 'upper + mirror', `pool ${workers} (shared)`, 'wasm/ref', 'pool/wasm'];
   const table = rows.map((r) => [
-    String(r.N), `${fmtM(r.ref)} (${r.refNote})`, fmtM(r.wasm), fmtM(r.pool),
-    `${(r.wasm / r.ref).toFixed(1)}×`, `${(r.pool / r.wasm).toFixed(2)}×`, fmtM(r.wasmD),
+    String(r.N), `${fmtM(r.ref)} (${r.refNote})`, fmtM(r.wasm), fmtM(r.wasmD), `${(r.wasmD / r.wasm).toFixed(2)}×`, fmtM(r.wasmSym), fmtM(r.pool),
+    `${(r.wasm / r.ref).toFixed(1)}×`, `${(r.pool / r.wasm).toFixed(2)}×`,
   ]);
   const widths = head.map((h, c) => Math.max(h.length, ...table.map((t) => t[c]!.length)));
   const line = (cells: string[]) => cells.map((s, c) => (c === 0 ? s.padStart(widths[c]!) : s.padEnd(widths[c]!))).join(' │ ');
   log(line(head));
   log(widths.map((w) => '─'.repeat(w)).join('─┼─'));
   for (const t of table) log(line(t));
+  log('  D+D* / D: the time of D and D* together over the time of D alone (one thread).');
+  log('  upper + mirror: D and D* of every ordered pair from the upper triangle copied across, as the CLI does.');
+
+  const geo = (f: (r: Row) => number) => Math.exp(rows.reduce((a, r) => a + Math.log(f(r)), 0) / rows.length);
 
   const amc = amcBench();
   log('');
   if (amc) log(`AMC parse (AmcParser): ${amc.mbps.toFixed(1)} MB/s on ${amc.mb.toFixed(1)} MB (${amc.note}; best of 3)`);
   else log('AMC parse: skipped (no data folder; set PP_DATA_DIR)');
 
+  // The CLI, end to end, against the kernel on the same frames.
+  const kernelCli = kernelOnCliFrames();
+  const cli = cliBench(null);
+  const cli1 = cliBench(1);
+  log('');
+  if (kernelCli && cli && cli1) {
+    const rate = (f: CliFigure) => (f.frames * f.frames) / (f.ms / 1000);
+    log(`CLI similarity stage, ${CLI_TRIAL.amc} at --step ${CLI_TRIAL.step} (${cli.frames} frames), a fresh process each time (best of 3):`);
+    log(`  default (${cli.kernel}): ${cli.ms.toFixed(1)} ms = ${fmtM(rate(cli))} ordered pairs/s`);
+    log(`  --jobs 1 (${cli1.kernel}): ${cli1.ms.toFixed(1)} ms = ${fmtM(rate(cli1))} ordered pairs/s`);
+    log(`  kernel, one thread, D + D* over the full ${kernelCli.N} × ${kernelCli.N}, warm: ${fmtM(kernelCli.rate)} pairs/s`);
+    log(`  (the CLI computes the upper triangle and mirrors it; its figure includes starting the kernel and mapping fresh memory)`);
+    log(`cli similarity / kernel, one thread: ${(rate(cli1) / kernelCli.rate).toFixed(2)}`);
+    log(`cli similarity / kernel: ${(rate(cli) / kernelCli.rate).toFixed(2)}`);
+  } else {
+    log('CLI similarity stage: skipped (no data folder; set PP_DATA_DIR)');
+  }
+
+  log('');
+  log(`D + D* / D alone, one thread (geometric mean over N): ${geo((r) => r.wasmD / r.wasm).toFixed(2)}`);
+  log(`D + D* one thread (geometric mean over N): ${fmtM(geo((r) => r.wasm))} ordered pairs/s`);
+  log(`pool speedup 2 workers / 1 thread: ${geo((r) => r.pool2 / r.wasm).toFixed(1)}`);
   // One number for the README: the geometric mean of the per-N one-thread ratios.
-  const speedup = Math.exp(rows.reduce((a, r) => a + Math.log(r.wasm / r.ref), 0) / rows.length);
+  const speedup = geo((r) => r.wasm / r.ref);
   log(`(last line: geometric mean over N = ${rows.map((r) => r.N).join(', ')} of WASM one thread / TS reference, D and D* together)`);
   log(`similarity speedup wasm/reference: ${speedup.toFixed(1)}`);
 }

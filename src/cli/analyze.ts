@@ -16,9 +16,9 @@ import { runCorpus } from './corpus';
 import { mergeOutputs } from './corpusOutput';
 import { createDistanceEngine, createKernelEngine, squareBytes, type DistanceEngine } from './engine';
 import { writeSymmetricNpy, writeWholeNpy } from './npyWriter';
-import { analyzeTrial, overviewStep } from './trial';
+import { analyzeTrial, overviewStep, OVERVIEW_MAX } from './trial';
 
-export { OVERVIEW_MAX } from './trial';
+export { OVERVIEW_MAX };
 
 export interface AnalyzeResult {
   report: Record<string, unknown>;
@@ -41,12 +41,9 @@ const POOL_MIN_PAIRS = 2_000_000;
  * by default one per core when the estimated work is worth it. A pool that cannot start
  * falls back to one thread.
  */
-function startEngine(args: AnalyzeArgs, pairs: number | null, log: Log): Promise<DistanceEngine> {
+function startEngine(args: AnalyzeArgs, pairs: number | null, log: Log): DistanceEngine {
   const jobs = args.jobs ?? (pairs === null || pairs >= POOL_MIN_PAIRS ? availableParallelism() : 1);
-  return createDistanceEngine(jobs).catch((e: unknown) => {
-    log(`worker pool unavailable (${e instanceof Error ? e.message : String(e)}): computing on one thread`);
-    return createKernelEngine();
-  });
+  return createDistanceEngine(jobs, (why) => log(`worker pool unavailable (${why}): computing on one thread`));
 }
 
 /** Frames used of a file, estimated before parsing it (null: unknown). */
@@ -74,20 +71,16 @@ function loadMain(args: AnalyzeArgs, log: Log): Promise<LoadedClip> {
 export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promise<AnalyzeResult> {
   const timings: Record<string, number> = {};
   const used = usedFramesEstimate((args.bvh ?? args.amc)!, args);
-  const engineStart = startEngine(args, pairsEstimate(used, args), log);
+  const engine = startEngine(args, pairsEstimate(used, args), log);
   if (used !== null) {
-    // The pool's workers map the overview's memory while this thread parses.
+    // With a pool, another thread maps the overview's memory while this one parses.
     const n = Math.ceil(used / overviewStep(used));
-    void engineStart.then((e) => e.reserve(squareBytes(n, used, 15))).catch(() => {});
+    void engine.reserve(squareBytes(n, used, 15));
   }
-  let engine: DistanceEngine | null = null;
   try {
     let t = now();
     const loaded = await loadMain(args, log);
     timings.parse_ms = now() - t;
-    t = now();
-    engine = await engineStart;
-    timings.kernel_init_ms = now() - t; // what was left of starting the workers after parsing
     const a = await analyzeTrial(loaded, args, engine, timings);
     log(`${loaded.clip.name}: ${a.state.nFrames} frames used at ${a.state.fps} fps, ${a.state.joints.length} joints`);
 
@@ -112,14 +105,8 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
     if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
     return { report };
   } finally {
-    stopEngine(engine, engineStart);
+    engine.dispose();
   }
-}
-
-/** Disposes the engine, or the one still starting once it has (a bad file fails fast). */
-function stopEngine(engine: DistanceEngine | null, starting: Promise<DistanceEngine>): void {
-  if (engine) engine.dispose();
-  else void starting.then((e) => e.dispose(), () => {});
 }
 
 /** Two recordings against each other: the rectangle, its picture and matrices, the warp. */
@@ -127,17 +114,17 @@ export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): P
   const timings: Record<string, number> = {};
   const nA = usedFramesEstimate((args.bvh ?? args.amc)!, args);
   const nB = usedFramesEstimate((args.compareBvh ?? args.compareAmc)!, args);
-  const engineStart = startEngine(args, nA === null || nB === null ? null : nA * nB * (args.npy ? 2 : 1), log);
-  let engine: DistanceEngine | null = null;
+  const engine = startEngine(args, nA === null || nB === null ? null : nA * nB * (args.npy ? 2 : 1), log);
+  if (nA !== null && nB !== null) {
+    const ov = Math.max(1, Math.ceil(Math.max(nA, nB) / OVERVIEW_MAX));
+    void engine.reserve(8 * Math.ceil(nA / ov) * Math.ceil(nB / ov) + 16 * (nA + nB) * 15 + (4 << 20));
+  }
   try {
-    let t = now();
+    const t = now();
     const a = await loadMain(args, log);
     const compareAsf = args.compareAsf ?? args.asf;
     const b = args.compareBvh ? loadBvh(args.compareBvh) : await loadAsfAmc(compareAsf!, args.compareAmc!);
     timings.parse_ms = now() - t;
-    t = now();
-    engine = await engineStart;
-    timings.kernel_init_ms = now() - t;
     const report = await runCompare(args, {
       a, b,
       inputA: inputNames(args.asf, args.amc, args.bvh),
@@ -147,7 +134,7 @@ export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): P
     if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
     return { report };
   } finally {
-    stopEngine(engine, engineStart);
+    engine.dispose();
   }
 }
 

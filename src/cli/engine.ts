@@ -8,8 +8,8 @@
  * some machines cost more than the arithmetic (docs/similarity-kernel.md §3).
  */
 import type { SimilarityKernel } from '../similarity/kernel';
-import { createSimilarityPoolNode, loadSimilarityKernelNodeSync } from '../similarity/kernelNode';
-import type { SimilarityPool } from '../similarity/pool';
+import { createSimilarityPoolNode, loadSimilarityKernelNodeSync, prefaultMemory } from '../similarity/kernelNode';
+import { sharedSimilarityMemory, type SimilarityPool } from '../similarity/pool';
 import type { TileRequest } from '../similarity/tile';
 
 export interface EngineState {
@@ -81,24 +81,60 @@ export function createKernelEngine(kernel: SimilarityKernel = loadSimilarityKern
   };
 }
 
-/** A pool of `workers` worker_threads sharing one memory. */
-export async function createPoolEngine(workers: number): Promise<DistanceEngine> {
-  const pool: SimilarityPool = await createSimilarityPoolNode({ workers, shared: true });
-  let frames = 0;
+/**
+ * A pool of `workers` worker_threads sharing one memory. Returned at once: the workers load
+ * while the caller parses, and calls wait for them. If they cannot start, one kernel on this
+ * thread takes over (`onFallback` says why).
+ */
+export function createPoolEngine(workers: number, onFallback: (why: string) => void = () => {}): DistanceEngine {
+  const memory = sharedSimilarityMemory();
+  const starting = createSimilarityPoolNode({ workers, shared: true, memory });
+  let fallback: DistanceEngine | null = null;
+  let state: EngineState | null = null;
+  let stateSent: EngineState | null = null;
+  let mapped: Promise<void> = Promise.resolve();
+  const ready = async (): Promise<SimilarityPool | DistanceEngine> => {
+    // Pages being mapped are not written meanwhile: requests wait for the mapping.
+    await mapped;
+    let pool: SimilarityPool;
+    try {
+      pool = await starting;
+    } catch (e) {
+      if (!fallback) {
+        onFallback(e instanceof Error ? e.message : String(e));
+        fallback = createKernelEngine();
+      }
+      if (state && stateSent !== state) { fallback.setState(state); stateSent = state; }
+      return fallback;
+    }
+    if (state && stateSent !== state) { pool.setState(state); stateSent = state; }
+    return pool;
+  };
+  const isPool = (x: SimilarityPool | DistanceEngine): x is SimilarityPool => 'compute' in x;
   return {
-    name: `wasm-simd, ${pool.size} workers`,
-    setState(s) {
-      pool.setState({ psi: s.psi, twin: s.twin, weights: s.weights });
-      frames = s.psi.length / (s.weights.length * 4);
+    name: `wasm-simd, ${workers} workers`,
+    setState(s) { state = s; },
+    async square(step) {
+      const p = await ready();
+      const frames = state!.psi.length / (state!.weights.length * 4);
+      return isPool(p) ? p.compute({ i0: 0, i1: frames, j0: 0, j1: frames, step }, { symmetric: true, inPlace: true }) : p.square(step);
     },
-    square: (step) => pool.compute({ i0: 0, i1: frames, j0: 0, j1: frames, step }, { symmetric: true, inPlace: true }),
-    rect: (req) => pool.compute(req, { inPlace: true }),
-    reserve: (bytes) => pool.reserve(bytes),
-    dispose: () => pool.dispose(),
+    async rect(req) {
+      const p = await ready();
+      return isPool(p) ? p.compute(req, { inPlace: true }) : p.rect(req);
+    },
+    reserve(bytes) {
+      mapped = prefaultMemory(memory, bytes);
+      return mapped;
+    },
+    dispose() {
+      void starting.then((p) => p.dispose(), () => {});
+      fallback?.dispose();
+    },
   };
 }
 
 /** `jobs` threads: a pool when more than one, else a kernel on this thread. */
-export async function createDistanceEngine(jobs: number): Promise<DistanceEngine> {
-  return jobs > 1 ? createPoolEngine(jobs) : createKernelEngine();
+export function createDistanceEngine(jobs: number, onFallback?: (why: string) => void): DistanceEngine {
+  return jobs > 1 ? createPoolEngine(jobs, onFallback) : createKernelEngine();
 }

@@ -109,24 +109,11 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
     else port.post({ type: 'result', id, r0, r1 });
   };
 
-  const sharedMemory = (what: string): WebAssembly.Memory => {
-    if (!kernel?.shared) throw new Error(`similarity worker: '${what}' needs a shared memory`);
-    return kernel.memory;
-  };
-
-  const touch = (msg: Extract<ToWorker, { type: 'touch' }>) => {
-    const words = new Int32Array(sharedMemory('touch').buffer);
-    const end = Math.min(msg.to, words.byteLength);
-    for (let at = msg.from & ~3; at < end; at += 4096) Atomics.add(words, at >> 2, 0);
-    port.post({ type: 'touched', id: msg.id });
-  };
-
   port.listen((msg) => {
     switch (msg.type) {
       case 'init': enqueue(-1, () => init(msg.memory)); break;
       case 'state': enqueue(-1, () => setState(msg)); break;
       case 'tile': enqueue(msg.id, () => tile(msg)); break;
-      case 'touch': enqueue(msg.id, () => touch(msg)); break;
       case 'cancel': cancelled.add(msg.id); break;
       default: port.post({ type: 'error', id: -1, message: `similarity worker: unknown message ${JSON.stringify((msg as { type?: unknown }).type)}` });
     }

@@ -14,7 +14,7 @@ import { firstUpperColumn, tileShape, type TileRequest } from './tile';
 
 export type { TileRequest } from './tile';
 
-/** What the kernel needs of a body state (MATH.md §2-3). */
+/** What the kernel needs of a body state (docs/conventions.md §2–3). */
 export interface KernelState {
   /** nFrames × nJoints × 4 quaternions (w, x, y, z). */
   psi: Float32Array | Float64Array;

@@ -5,7 +5,7 @@
 import { existsSync, readFileSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { fileURLToPath } from 'node:url';
-import { isMainThread, parentPort, workerData } from 'node:worker_threads';
+import { isMainThread, parentPort, Worker, workerData } from 'node:worker_threads';
 import { serveSimilarity } from './host';
 import { startModuleWorker } from './moduleWorker';
 import { instantiateFromModule, type KernelState, type SimilarityKernel } from './kernel';
@@ -65,15 +65,45 @@ export function distanceMatrices(
  * workers (for the bench and tests). `shared` defaults to true: Node always has
  * SharedArrayBuffer.
  */
-export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number } = {}): Promise<SimilarityPool> {
+export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number; memory?: WebAssembly.Memory } = {}): Promise<SimilarityPool> {
   const workers = opts.workers ?? Math.max(1, availableParallelism());
   return SimilarityPool.create({
     workers,
     shared: opts.shared ?? true,
     sharedWindowBytes: opts.sharedWindowBytes,
+    memory: opts.memory,
     createWorker: () => nodeWorker(),
   });
 }
+
+// Plain JavaScript, so the thread starts in tens of milliseconds (no TypeScript loader).
+const PREFAULT_CODE = `
+const { parentPort, workerData } = require('node:worker_threads');
+const words = new Int32Array(workerData.memory.buffer);
+for (let at = workerData.from; at < workerData.to; at += 4096) Atomics.add(words, at >> 2, 0);
+parentPort.postMessage('done');
+`;
+
+/**
+ * Grows a shared memory to `bytes` and writes each new 4 KiB page once (an atomic add of 0)
+ * on a separate thread, so the operating system maps the pages while the caller does
+ * something else (parsing a file): a first touch costs about 3 ms per MB on some virtual
+ * machines, more than the kernel needs to fill the page. Resolves when they are mapped.
+ */
+export function prefaultMemory(memory: WebAssembly.Memory, bytes: number): Promise<void> {
+  const from = memory.buffer.byteLength;
+  const pages = Math.ceil((bytes - from) / PAGE_BYTES);
+  if (!(pages > 0)) return Promise.resolve();
+  memory.grow(pages);
+  const w = new Worker(PREFAULT_CODE, { eval: true, workerData: { memory, from, to: memory.buffer.byteLength } });
+  return new Promise<void>((resolve) => {
+    const done = () => { resolve(); void w.terminate(); };
+    w.once('message', done);
+    w.once('error', done); // only a missed head start: the pages fault in later
+  });
+}
+
+const PAGE_BYTES = 65536;
 
 const HOST_ROLE = 'similarity-host';
 

@@ -30,11 +30,6 @@ export type ToWorker =
    * after each chunk, copy its rows into the lower triangle (SimilarityKernel.mirrorRows).
    */
   | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[]; mirror?: boolean }
-  /**
-   * Shared memory only: write every 4 KiB page of bytes [from, to) once (an atomic add of 0,
-   * so data there is kept), so the operating system maps them before a result needs them.
-   */
-  | { type: 'touch'; id: number; from: number; to: number }
   /** Stop part `id` at the next chunk boundary (answered by 'cancelled' or its 'result'). */
   | { type: 'cancel'; id: number };
 
@@ -45,7 +40,5 @@ export type FromWorker =
   /** The part is done; without a shared memory its D and D* travel here (transferred). */
   | { type: 'result'; id: number; r0: number; r1: number; D?: Float32Array; Dstar?: Float32Array }
   | { type: 'cancelled'; id: number }
-  /** The pages of a 'touch' are mapped. */
-  | { type: 'touched'; id: number }
   /** `id` -1: not tied to a part (init or state failed). */
   | { type: 'error'; id: number; message: string };

@@ -5,7 +5,8 @@
  *
  * When the page is cross-origin isolated the workers share one WebAssembly.Memory: Ψ is
  * written into it once, every worker writes its rows of D and D* straight into one output
- * window and the page copies the window out (STACK.md: ~5× faster than transferring arrays).
+ * window and the page copies the window out (about 5× faster than transferring arrays,
+ * docs/similarity-kernel.md §5).
  * Otherwise each worker keeps its own copy of Ψ and transfers its rows back. Outputs larger
  * than the window are computed in passes of rows, so the shared memory stays bounded.
  */
@@ -32,6 +33,11 @@ export interface SimilarityPoolOptions {
   createWorker?: () => WorkerLike;
   /** Shared mode: bytes of D + D* computed per pass (default 128 MiB). */
   sharedWindowBytes?: number;
+  /**
+   * Shared mode: the memory to use (from sharedSimilarityMemory), e.g. one whose pages a
+   * caller maps ahead of time; default a new one.
+   */
+  memory?: WebAssembly.Memory;
 }
 
 export interface PoolState {
@@ -58,7 +64,7 @@ export interface ComputeOptions {
   symmetric?: boolean;
   /**
    * Shared memory only: the result arrays are views of the workers' memory, valid until the
-   * next compute(), setState(), reserve() or dispose(). No copy of the result and no fresh
+   * next compute(), setState() or dispose(). No copy of the result and no fresh
    * pages to fault in: what a caller that reads the result once wants (the CLI).
    */
   inPlace?: boolean;
@@ -133,6 +139,11 @@ interface PendingState {
   nJoints: number;
 }
 
+/** A shared memory of the size similarity.shared.wasm declares (for SimilarityPoolOptions.memory). */
+export function sharedSimilarityMemory(): WebAssembly.Memory {
+  return new WebAssembly.Memory({ initial: 2, maximum: MAX_PAGES, shared: true });
+}
+
 function defaultWorker(): WorkerLike {
   if (typeof Worker !== 'function') {
     throw new Error('SimilarityPool: no Worker in this environment; in Node use createSimilarityPoolNode() from similarity/kernelNode');
@@ -154,8 +165,6 @@ export class SimilarityPool {
   private pendingState: PendingState | null = null;
   private state: { nFrames: number; nJoints: number; psiEnd: number } | null = null;
   private failure: Error | null = null;
-  /** reserve() calls in flight: workers still touching pages, and who waits. */
-  private readonly touches = new Map<number, { left: number; resolve: () => void }>();
   private disposed = false;
 
   private constructor(slots: Slot[], memory: WebAssembly.Memory | null, base: number, windowBytes: number) {
@@ -171,7 +180,7 @@ export class SimilarityPool {
     const nav = (globalThis as { navigator?: { hardwareConcurrency?: number } }).navigator;
     const n = Math.max(1, Math.floor(opts.workers ?? nav?.hardwareConcurrency ?? 2));
     const shared = opts.shared ?? ((globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true);
-    const memory = shared ? new WebAssembly.Memory({ initial: 2, maximum: MAX_PAGES, shared: true }) : null;
+    const memory = shared ? opts.memory ?? sharedSimilarityMemory() : null;
     const make = opts.createWorker ?? defaultWorker;
     const slots: Slot[] = [];
     let pool: SimilarityPool | null = null;
@@ -291,41 +300,7 @@ export class SimilarityPool {
     if (this.disposed) return;
     this.supersede('similarity pool disposed');
     this.disposed = true;
-    for (const t of this.touches.values()) t.resolve();
-    this.touches.clear();
     for (const s of this.slots) s.worker.terminate();
-  }
-
-  /**
-   * Shared memory: grows it to hold `bytes` after the state area's start and has the workers
-   * write each new page once, in parallel, so a later result of that size lands in memory
-   * the operating system has already mapped (a first touch costs about 3 ms per MB on some
-   * virtual machines, more than computing it). Meant to run while the caller parses a file;
-   * requests wait for it. Without a shared memory it does nothing.
-   */
-  reserve(bytes: number): Promise<void> {
-    try {
-      this.checkUsable();
-    } catch (e) {
-      return Promise.reject(e);
-    }
-    const mem = this.memory;
-    if (!mem || !(bytes > 0)) return Promise.resolve();
-    const from = mem.buffer.byteLength;
-    const to = Math.min(MAX_PAGES * PAGE, this.base + Math.ceil(bytes));
-    if (to <= from) return Promise.resolve();
-    this.ensure(to);
-    const id = this.nextId++;
-    const n = this.slots.length;
-    return new Promise<void>((resolve) => {
-      this.touches.set(id, { left: n, resolve });
-      for (let k = 0; k < n; k++) {
-        const a = from + Math.floor(((to - from) * k) / n);
-        const b = from + Math.floor(((to - from) * (k + 1)) / n);
-        this.outstanding++;
-        this.slots[k]!.worker.postMessage({ type: 'touch', id, from: a, to: b } satisfies ToWorker, []);
-      }
-    });
   }
 
   private checkUsable(): void {
@@ -360,8 +335,6 @@ export class SimilarityPool {
   private fail(err: Error): void {
     if (this.failure || this.disposed) return;
     this.failure = err;
-    for (const t of this.touches.values()) t.resolve();
-    this.touches.clear();
     if (this.pending) { const j = this.pending; this.pending = null; this.settle(j); j.reject(err); }
     if (this.current) { const j = this.current; this.current = null; this.settle(j); j.reject(err); }
   }
@@ -505,16 +478,6 @@ export class SimilarityPool {
           job.partsLeft--;
           if (job.partsLeft === 0) this.finishPass(job);
           else this.progress(job);
-        }
-        this.pump();
-        return;
-      }
-      case 'touched': {
-        this.outstanding--;
-        const t = this.touches.get(msg.id);
-        if (t && --t.left === 0) {
-          this.touches.delete(msg.id);
-          t.resolve();
         }
         this.pump();
         return;

@@ -1,5 +1,5 @@
 /**
- * Sensitivity β as a joint angle a person understands (MATH.md §4): θ½ is the typical
+ * Sensitivity β as a joint angle a person understands (docs/conventions.md §4): θ½ is the typical
  * joint-angle difference at which Z = ½. A joint rotated by θ from another has
  * d = 1 − cos(θ/2), so β = ln 2 / (1 − cos(θ½ / 2)).
  */

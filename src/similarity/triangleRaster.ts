@@ -1,5 +1,5 @@
 /**
- * The rotated triangular Z/Z* picture (MATH.md §5) as RGBA pixels, pure (the CLI writes it as
+ * The rotated triangular Z/Z* picture (docs/conventions.md §5) as RGBA pixels, pure (the CLI writes it as
  * PNG). Cell (i, j) sits at x = (i + j)/2, height |j − i|/2: identity axis at the bottom, apex
  * up, time left to right. Red = Z = exp(−βD), green = blue = Z* = exp(−βD*).
  */

@@ -16,8 +16,8 @@ import { createKernelEngine, createPoolEngine } from '../../src/cli/engine';
 import { writeRectNpy, writeSymmetricNpy } from '../../src/cli/npyWriter';
 import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
-import { createSimilarityPoolNode, loadSimilarityKernelNode } from '../../src/similarity/kernelNode';
-import type { SimilarityPool } from '../../src/similarity/pool';
+import { createSimilarityPoolNode, loadSimilarityKernelNode, prefaultMemory } from '../../src/similarity/kernelNode';
+import { sharedSimilarityMemory, type SimilarityPool } from '../../src/similarity/pool';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { fillLowerFromUpper } from '../../src/similarity/symmetric';
 import { firstUpperColumn, splitRows, tileShape, wantedCells, type TileRequest } from '../../src/similarity/tile';
@@ -221,16 +221,27 @@ describe('the pool: symmetric and in-place results', () => {
     await expect(pool.compute({ i0: 0, i1: 4, j0: 1, j1: 5 }, { symmetric: true })).rejects.toThrow(/square request/);
   });
 
-  it('reserve() maps memory without disturbing the state or a later result', async () => {
-    const N = 120;
-    const st = { psi: randomPsi(N, 15, 6), twin: TWIN15, weights: EQUAL15 };
-    pool.setState(st);
-    const before = await pool.compute({ i0: 0, i1: N, j0: 0, j1: N }, { symmetric: true });
-    await pool.reserve(32 << 20);
-    await transfer.reserve(1 << 20); // no shared memory: nothing to do
-    const after = await pool.compute({ i0: 0, i1: N, j0: 0, j1: N }, { symmetric: true, inPlace: true });
-    expect(Float32Array.from(after.D)).toEqual(before.D);
-    expect(Float32Array.from(after.Dstar)).toEqual(before.Dstar);
+  it('a memory mapped ahead of time (prefaultMemory) keeps what it holds and serves a pool', async () => {
+    const memory = sharedSimilarityMemory();
+    const before = new Int32Array(memory.buffer).slice(0, 1000);
+    new Int32Array(memory.buffer).set([7, 8, 9], 100);
+    await prefaultMemory(memory, 24 << 20);
+    expect(memory.buffer.byteLength).toBeGreaterThanOrEqual(24 << 20);
+    expect(Array.from(new Int32Array(memory.buffer, 400, 3))).toEqual([7, 8, 9]);
+    expect(new Int32Array(memory.buffer).slice(0, 100)).toEqual(before.slice(0, 100));
+    await prefaultMemory(memory, 1 << 20); // already there: nothing to do
+    const own = await createSimilarityPoolNode({ workers: 2, shared: true, memory });
+    try {
+      const N = 120;
+      const st = { psi: randomPsi(N, 15, 6), twin: TWIN15, weights: EQUAL15 };
+      own.setState(st);
+      const r = await own.compute({ i0: 0, i1: N, j0: 0, j1: N }, { symmetric: true, inPlace: true });
+      expect(r.D.buffer).toBe(memory.buffer);
+      const ref = reference(st, { i0: 0, i1: N, j0: 0, j1: N });
+      expect(maxDiff(r.D, ref.D)).toBeLessThan(TOL);
+    } finally {
+      own.dispose();
+    }
   });
 });
 
