@@ -7,7 +7,7 @@
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { afterEach, describe, expect, it, vi } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { main } from '../../src/cli/analyze';
 import { parseArgs } from '../../src/cli/args';
 import { createKernelEngine } from '../../src/cli/engine';
@@ -25,6 +25,10 @@ import { decodeNpy } from '../../src/similarity/npy';
 import { rasterRectangle, rectanglePixelToPair, rectangleSize } from '../../src/similarity/rectangleRaster';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { dataPath, describeData, readData } from '../dataDir';
+import { largestDifference as maxDiff } from './kernel-fixtures';
+import { captureStderr } from './captureStderr';
+
+captureStderr();
 
 const TOL = 1e-6;
 
@@ -50,12 +54,6 @@ async function square(a: BodyState) {
   return { D: Float32Array.from(r.D), Dstar: Float32Array.from(r.Dstar) };
 }
 
-function maxDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
-  expect(a.length).toBe(b.length);
-  let m = 0;
-  for (let k = 0; k < a.length; k++) m = Math.max(m, Math.abs(a[k]! - b[k]!));
-  return m;
-}
 
 /** A state whose frame k is frame src[k] of `s`: a time stretch with a known alignment. */
 function resampled(s: BodyState, src: number[]): BodyState {
@@ -237,7 +235,6 @@ describeData('cross-recording D and D* on real and synthesised motion', () => {
 
   it('the CLI: --compare-amc writes the rectangle as PNG and NPY and the warp in the JSON', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'pp-compare-'));
-    vi.spyOn(process.stderr, 'write').mockImplementation(() => true);
     expect(await main(['--asf', dataPath('cmu/asf/07.asf'), '--amc', dataPath('cmu/amc/07_03.amc'), '--compare-amc', dataPath('cmu/amc/07_05.amc'),
       '--json', join(dir, 'c.json'), '--png', join(dir, 'c.png'), '--npy', join(dir, 'c'), '--width', '300', '--quiet'])).toBe(0);
     const r = JSON.parse(readFileSync(join(dir, 'c.json'), 'utf8'));
@@ -273,7 +270,6 @@ describeData('cross-recording D and D* on real and synthesised motion', () => {
 
   it('the CLI compares across formats over the shared joints, and checks its options', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'pp-compare-'));
-    vi.spyOn(process.stderr, 'write').mockImplementation(() => true);
     expect(await main(['--asf', dataPath('cmu/asf/16.asf'), '--amc', dataPath('cmu/amc/16_15.amc'), '--compare-bvh', dataPath('cmu/bvh/16_15.daz.bvh'),
       '--json', join(dir, 'x.json'), '--quiet'])).toBe(0);
     const r = JSON.parse(readFileSync(join(dir, 'x.json'), 'utf8'));
@@ -292,4 +288,3 @@ describeData('cross-recording D and D* on real and synthesised motion', () => {
   });
 });
 
-afterEach(() => vi.restoreAllMocks());

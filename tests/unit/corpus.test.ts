@@ -8,7 +8,7 @@ import { spawn } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readdirSync, readFileSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { afterEach, beforeAll, beforeEach, describe, expect, it, vi } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { main } from '../../src/cli/analyze';
 import { parseArgs } from '../../src/cli/args';
 import { plannedTrials, runCorpus } from '../../src/cli/corpus';
@@ -18,18 +18,11 @@ import { createProgress } from '../../src/cli/progress';
 import { estimateFrames } from '../../src/cli/loadInput';
 import { synthesize } from '../../src/mocap/synth';
 import { dataPath, describeData, HAS_DATA, listData, PROJECT_ROOT } from '../dataDir';
+import { captureStderr } from './captureStderr';
 
 const tmp = (p: string) => mkdtempSync(join(tmpdir(), `pp-corpus-${p}-`));
 
-let stderr: string[] = [];
-beforeEach(() => {
-  stderr = [];
-  vi.spyOn(process.stderr, 'write').mockImplementation((chunk: string | Uint8Array) => {
-    stderr.push(String(chunk));
-    return true;
-  });
-});
-afterEach(() => vi.restoreAllMocks());
+const stderr = captureStderr();
 
 describe('pairing, shards and outputs', () => {
   it('pairs an AMC with the ASF of its subject, its name, or its name plus a take number', () => {

@@ -8,7 +8,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { parseAmc } from '../../src/mocap/amc';
 import { parseAsf } from '../../src/mocap/asf';
 import { clipFromAmc } from '../../src/mocap/clip';
-import { bodyState, mirrorState, selectFrames } from '../../src/mocap/state';
+import { bodyState, selectFrames } from '../../src/mocap/state';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -18,44 +18,14 @@ import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
 import { createSimilarityPoolNode, loadSimilarityKernelNode, prefaultMemory } from '../../src/similarity/kernelNode';
 import { sharedSimilarityMemory, type SimilarityPool } from '../../src/similarity/pool';
-import { distanceTileReference } from '../../src/similarity/reference';
 import { fillLowerFromUpper } from '../../src/similarity/symmetric';
 import { firstUpperColumn, splitRows, tileShape, wantedCells, type TileRequest } from '../../src/similarity/tile';
 import { describeData, listData, readData } from '../dataDir';
+import { EQUAL15, largestDifference, randomPsi, referenceTile, TWIN15 } from './kernel-fixtures';
 
 const TOL = 1e-6;
-const TWIN15 = Int32Array.from([0, 1, 2, 3, 4, 5, 6, 11, 12, 13, 14, 7, 8, 9, 10]);
-const EQUAL15 = new Float64Array(15).fill(1 / 15);
-
-function randomPsi(nFrames: number, J: number, seed: number): Float64Array {
-  let s = seed >>> 0;
-  const rnd = () => { s = (Math.imul(s, 1664525) + 1013904223) >>> 0; return s / 2 ** 32 - 0.5; };
-  const psi = new Float64Array(nFrames * J * 4);
-  for (let q = 0; q < nFrames * J; q++) {
-    const v = [rnd(), rnd(), rnd(), rnd()];
-    const n = Math.hypot(...v) || 1;
-    const sign = v[0]! < 0 ? -1 : 1;
-    for (let c = 0; c < 4; c++) psi[q * 4 + c] = (sign * v[c]!) / n;
-  }
-  return psi;
-}
-
-interface State { psi: Float64Array; twin: Int32Array; weights: Float64Array }
-
-function reference(st: State, req: TileRequest): { D: Float64Array; Dstar: Float64Array } {
-  const { rows, cols } = tileShape(req);
-  const D = new Float64Array(rows * cols);
-  const Dstar = new Float64Array(rows * cols);
-  distanceTileReference(st.psi, mirrorState(st.psi, st.twin), st.weights, { ...req, upper: false }, D, Dstar);
-  return { D, Dstar };
-}
-
-function maxDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
-  expect(a.length).toBe(b.length);
-  let m = 0;
-  for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i]! - b[i]!));
-  return m;
-}
+const reference = referenceTile;
+const maxDiff = largestDifference;
 
 let kernel: SimilarityKernel;
 beforeAll(async () => { kernel = await loadSimilarityKernelNode(); });
