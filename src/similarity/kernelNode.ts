@@ -7,7 +7,7 @@ import { availableParallelism } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { isMainThread, parentPort, Worker, workerData } from 'node:worker_threads';
 import { serveSimilarity } from './host';
-import { startModuleWorker } from './moduleWorker';
+import { prepareModuleWorker, startModuleWorker } from './moduleWorker';
 import { instantiateFromModule, type KernelState, type SimilarityKernel } from './kernel';
 import { SimilarityPool, type WorkerLike } from './pool';
 import { tileShape, type TileRequest } from './tile';
@@ -67,6 +67,7 @@ export function distanceMatrices(
  */
 export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number; memory?: WebAssembly.Memory } = {}): Promise<SimilarityPool> {
   const workers = opts.workers ?? Math.max(1, availableParallelism());
+  await prepareModuleWorker(import.meta.url);
   return SimilarityPool.create({
     workers,
     shared: opts.shared ?? true,
@@ -109,7 +110,7 @@ const HOST_ROLE = 'similarity-host';
 
 function nodeWorker(): WorkerLike {
   // The worker runs this very module (see the end of this file).
-  const w = startModuleWorker(import.meta.url, { role: HOST_ROLE });
+  const w = startModuleWorker(import.meta.url, { role: HOST_ROLE }, { bundle: true });
   return {
     postMessage: (m, transfer) => w.postMessage(m, transfer as never),
     addEventListener: (type, listener) => {

@@ -1,20 +1,63 @@
 /**
  * Node only: a worker_threads Worker that runs a given module of this project. Under tsx or
- * vitest the module is TypeScript, which a bare worker cannot load, so the worker first
- * registers tsx's loader when the module's URL ends in .ts. Used for the similarity pool's
- * workers and the CLI's corpus workers.
+ * vitest the module is TypeScript, which a bare worker cannot load. Two ways in:
+ *
+ * - `bundle` (after prepareModuleWorker): the module and what it imports, bundled once per
+ *   process by esbuild (which tsx brings) into one script the worker evaluates, so the worker
+ *   starts in tens of milliseconds. Only for modules whose import.meta.url uses are all in the
+ *   module itself (the bundle has one import.meta.url: the module's).
+ * - otherwise the worker registers tsx's loader first (a few hundred milliseconds per worker:
+ *   fine for long-lived workers).
  */
 import { dirname, join } from 'node:path';
 import { createRequire } from 'node:module';
-import { pathToFileURL } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { Worker } from 'node:worker_threads';
 
-export function startModuleWorker(moduleUrl: string, workerData: unknown): Worker {
-  let code = `import(${JSON.stringify(moduleUrl)})`;
-  if (moduleUrl.endsWith('.ts')) {
-    const tsxRoot = dirname(createRequire(moduleUrl).resolve('tsx/package.json'));
-    const tsx = pathToFileURL(join(tsxRoot, 'dist', 'esm', 'api', 'index.mjs')).href;
-    code = `import(${JSON.stringify(tsx)}).then((api) => { api.register(); return import(${JSON.stringify(moduleUrl)}); })`;
+interface EsbuildLike {
+  build(opts: Record<string, unknown>): Promise<{ outputFiles?: Array<{ text: string }> }>;
+}
+
+/** Bundles made (or being made) in this process, by module URL; null: esbuild failed. */
+const bundles = new Map<string, Promise<string | null>>();
+const ready = new Map<string, string | null>();
+
+function tsxRoot(moduleUrl: string): string {
+  return dirname(createRequire(moduleUrl).resolve('tsx/package.json'));
+}
+
+/**
+ * Bundles a module for startModuleWorker(…, { bundle: true }) as one CommonJS script, in
+ * esbuild's own process (this thread stays free, e.g. to parse a file meanwhile). Resolves
+ * once the bundle is there; without esbuild the workers fall back to tsx's loader.
+ */
+export function prepareModuleWorker(moduleUrl: string): Promise<void> {
+  if (!moduleUrl.endsWith('.ts')) return Promise.resolve();
+  let p = bundles.get(moduleUrl);
+  if (!p) {
+    p = (async () => {
+      try {
+        const esbuild = createRequire(join(tsxRoot(moduleUrl), 'package.json'))('esbuild') as EsbuildLike;
+        const out = await esbuild.build({
+          entryPoints: [fileURLToPath(moduleUrl)], bundle: true, platform: 'node', format: 'cjs', target: 'node20',
+          write: false, logLevel: 'silent', define: { 'import.meta.url': JSON.stringify(moduleUrl) },
+        });
+        return out.outputFiles?.[0]?.text ?? null;
+      } catch {
+        return null;
+      }
+    })();
+    bundles.set(moduleUrl, p);
+    void p.then((code) => ready.set(moduleUrl, code));
   }
+  return p.then(() => {});
+}
+
+export function startModuleWorker(moduleUrl: string, workerData: unknown, opts: { bundle?: boolean } = {}): Worker {
+  if (!moduleUrl.endsWith('.ts')) return new Worker(new URL(moduleUrl), { workerData });
+  const bundled = opts.bundle ? ready.get(moduleUrl) ?? null : null;
+  if (bundled) return new Worker(bundled, { eval: true, execArgv: [], workerData });
+  const tsx = pathToFileURL(join(tsxRoot(moduleUrl), 'dist', 'esm', 'api', 'index.mjs')).href;
+  const code = `import(${JSON.stringify(tsx)}).then((api) => { api.register(); return import(${JSON.stringify(moduleUrl)}); })`;
   return new Worker(code, { eval: true, execArgv: [], workerData });
 }
