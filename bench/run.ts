@@ -22,6 +22,7 @@ import { createSimilarityPoolNode, loadSimilarityKernelNodeSync } from '../src/s
 import type { SimilarityKernel } from '../src/similarity/kernel';
 import type { SimilarityPool } from '../src/similarity/pool';
 import { distanceTileReference } from '../src/similarity/reference';
+import { createKernelEngine } from '../src/cli/engine';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const DATA = process.env.PP_DATA_DIR ? resolve(process.env.PP_DATA_DIR) : join(ROOT, '..', 'shared', 'data');
@@ -119,23 +120,10 @@ interface Row {
 
 /**
  * One thread over the whole N × N in bands of rows written in place into the kernel's memory
- * (reused from band to band): D + D* (withStar) or D alone; `symmetric`: the upper triangle and
- * its mirror, as the CLI computes a clip's overview.
+ * (reused from band to band): D + D* (withStar) or D alone.
  */
-function runKernel(kernel: SimilarityKernel, N: number, withStar: boolean, symmetric = false): void {
+function runKernel(kernel: SimilarityKernel, N: number, withStar: boolean): void {
   const band = Math.max(2, Math.floor(BAND_PAIRS / N));
-  if (symmetric) {
-    const p = kernel.prepare({ i0: 0, i1: N, j0: 0, j1: N, upper: true });
-    const ptr = kernel.outputArea(p, 8 * N * N + 64);
-    const ptrS = ptr + Math.ceil((4 * N * N) / 64) * 64;
-    for (let r = 0; r < N; r += band) {
-      const e = Math.min(N, r + band);
-      kernel.computeRows(p, r, e, ptr + r * N * 4, ptrS + r * N * 4, N);
-      kernel.mirrorRows(ptr, N, r, e);
-      kernel.mirrorRows(ptrS, N, r, e);
-    }
-    return;
-  }
   const p = kernel.prepare({ i0: 0, i1: N, j0: 0, j1: N });
   const ptr = kernel.outputArea(p, 8 * band * N + 64);
   const ptrS = ptr + Math.ceil((4 * band * N) / 64) * 64;
@@ -154,6 +142,7 @@ async function similarityBench(): Promise<{ rows: Row[]; source: string; workers
   const pool = await createSimilarityPoolNode({ workers, shared: true });
   const pool2 = workers === 2 ? pool : await createSimilarityPoolNode({ workers: 2, shared: true });
   const kernel = loadSimilarityKernelNodeSync();
+  const symmetric = createKernelEngine();
   const rows: Row[] = [];
   try {
     for (const N of SIZES) {
@@ -174,11 +163,13 @@ async function similarityBench(): Promise<{ rows: Row[]; source: string; workers
       // WASM, one thread (the first runs map the output memory and compile the kernel).
       kernel.setState({ psi: psi32, twin: all.twin, weights: all.weights });
       kernel.warmUp();
-      runKernel(kernel, N, true, true);
       runKernel(kernel, N, true);
       const wasm = pairs / best(3, () => runKernel(kernel, N, true));
       const wasmD = pairs / best(3, () => runKernel(kernel, N, false));
-      const wasmSym = pairs / best(3, () => runKernel(kernel, N, true, true));
+      // The upper triangle mirrored, as the CLI's one-thread engine computes a clip's overview.
+      symmetric.setState({ psi: psi32, twin: all.twin, weights: all.weights });
+      await symmetric.square(1);
+      const wasmSym = pairs / (await bestAsync(3, () => symmetric.square(1)));
 
       // The pools on worker_threads, shared memory, results in place.
       const poolRate = async (p: SimilarityPool) => {

@@ -14,7 +14,7 @@ import { rasterTriangle } from '../similarity/triangleRaster';
 import { inputNames, runCompare } from './compare';
 import { runCorpus } from './corpus';
 import { mergeOutputs } from './corpusOutput';
-import { createDistanceEngine, createKernelEngine, squareBytes, type DistanceEngine } from './engine';
+import { createDistanceEngine, resultBytes, type DistanceEngine } from './engine';
 import { writeSymmetricNpy, writeWholeNpy } from './npyWriter';
 import { analyzeTrial, overviewStep, OVERVIEW_MAX } from './trial';
 
@@ -75,7 +75,7 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
   if (used !== null) {
     // With a pool, another thread maps the overview's memory while this one parses.
     const n = Math.ceil(used / overviewStep(used));
-    void engine.reserve(squareBytes(n, used, 15));
+    void engine.reserve(resultBytes(n * n, used, 15));
   }
   try {
     let t = now();
@@ -117,7 +117,7 @@ export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): P
   const engine = startEngine(args, nA === null || nB === null ? null : nA * nB * (args.npy ? 2 : 1), log);
   if (nA !== null && nB !== null) {
     const ov = Math.max(1, Math.ceil(Math.max(nA, nB) / OVERVIEW_MAX));
-    void engine.reserve(8 * Math.ceil(nA / ov) * Math.ceil(nB / ov) + 16 * (nA + nB) * 15 + (4 << 20));
+    void engine.reserve(resultBytes(Math.ceil(nA / ov) * Math.ceil(nB / ov), nA + nB, 15));
   }
   try {
     const t = now();

@@ -38,17 +38,20 @@ export interface DistanceEngine {
   /** A rectangle of frame pairs (`upper` honoured). */
   rect(req: TileRequest): Promise<EngineResult>;
   /**
-   * Maps `bytes` of result memory ahead of time, in parallel with whatever the caller does
-   * meanwhile (the pool's workers do it; a single thread has nothing to overlap with).
+   * Maps `bytes` of result memory ahead of time on another thread, in parallel with whatever
+   * the caller does meanwhile (the pool; one thread has nothing to overlap it with).
    */
   reserve(bytes: number): Promise<void>;
   dispose(): void;
 }
 
-/** Bytes of kernel memory a square result of n frames (and its state) needs. */
-export function squareBytes(n: number, nFrames: number, nJoints: number): number {
-  return 8 * n * n + 16 * nFrames * nJoints + (4 << 20);
+/** Bytes of kernel memory for a result of `cells` D and D* cells over a state (and scratch). */
+export function resultBytes(cells: number, nFrames: number, nJoints: number): number {
+  return 8 * cells + 16 * nFrames * nJoints + (4 << 20);
 }
+
+/** Rows per band of a square result on one thread: what was just computed is mirrored while in cache. */
+const MIRROR_BAND = 256;
 
 /** One kernel on this thread; its memory grows to the largest result and is reused. */
 export function createKernelEngine(kernel: SimilarityKernel = loadSimilarityKernelNodeSync()): DistanceEngine {
@@ -59,10 +62,12 @@ export function createKernelEngine(kernel: SimilarityKernel = loadSimilarityKern
     const n = p.rows * p.cols;
     const ptr = kernel.outputArea(p, 8 * n + 64);
     const ptrS = ptr + Math.ceil((4 * n) / 64) * 64;
-    kernel.computeRows(p, 0, p.rows, ptr, ptrS, p.cols);
-    if (symmetric) {
-      kernel.mirrorRows(ptr, p.rows);
-      kernel.mirrorRows(ptrS, p.rows);
+    if (!symmetric) kernel.computeRows(p, 0, p.rows, ptr, ptrS, p.cols);
+    for (let r = 0; symmetric && r < p.rows; r += MIRROR_BAND) {
+      const e = Math.min(p.rows, r + MIRROR_BAND);
+      kernel.computeRows(p, r, e, ptr + r * p.cols * 4, ptrS + r * p.cols * 4, p.cols);
+      kernel.mirrorRows(ptr, p.rows, r, e);
+      kernel.mirrorRows(ptrS, p.rows, r, e);
     }
     return { D: kernel.view(ptr, n), Dstar: kernel.view(ptrS, n), rows: p.rows, cols: p.cols };
   };
