@@ -8,7 +8,7 @@ import { availableParallelism } from 'node:os';
 import { extname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Worker } from 'node:worker_threads';
-import { startModuleWorker } from '../similarity/moduleWorker';
+import { prepareModuleWorker, startModuleWorker } from '../similarity/moduleWorker';
 import type { AnalyzeArgs } from './args';
 import { findTrials, shardOf, type CorpusTrial } from './corpusFiles';
 import { finishedFiles, OutputFile, type TrialRecord } from './corpusOutput';
@@ -62,6 +62,7 @@ export async function runCorpus(args: AnalyzeArgs, sink: ProgressSink | null): P
   const jobs = Math.max(1, Math.min(args.jobs ?? availableParallelism(), queue.length));
   let nextId = 1;
   try {
+    if (queue.length > 0) await prepareModuleWorker(WORKER_URL);
     await Promise.all(Array.from({ length: queue.length > 0 ? jobs : 0 }, () => drain(queue, options, () => nextId++, write)));
   } finally {
     progress?.finish();
@@ -78,7 +79,7 @@ async function drain(queue: CorpusTrial[], options: TrialOptions, id: () => numb
   let worker: Worker | null = null;
   let pending: { job: TrialJob; resolve: () => void } | null = null;
   const start = () => {
-    const w = startModuleWorker(WORKER_URL, { role: CORPUS_WORKER_ROLE });
+    const w = startModuleWorker(WORKER_URL, { role: CORPUS_WORKER_ROLE }, { bundle: true });
     w.on('message', (a: TrialAnswer) => {
       if (!pending || a.id !== pending.job.id) return;
       const p = pending;

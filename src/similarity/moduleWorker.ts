@@ -4,11 +4,11 @@
  *
  * - `bundle` (after prepareModuleWorker): the module and what it imports, bundled once per
  *   process by esbuild (which tsx brings) into one script the worker evaluates, so the worker
- *   starts in tens of milliseconds. Only for modules whose import.meta.url uses are all in the
- *   module itself (the bundle has one import.meta.url: the module's).
+ *   starts in tens of milliseconds.
  * - otherwise the worker registers tsx's loader first (a few hundred milliseconds per worker:
  *   fine for long-lived workers).
  */
+import { readFile } from 'node:fs/promises';
 import { dirname, join } from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -17,6 +17,20 @@ import { Worker } from 'node:worker_threads';
 interface EsbuildLike {
   build(opts: Record<string, unknown>): Promise<{ outputFiles?: Array<{ text: string }> }>;
 }
+
+/**
+ * A CommonJS bundle has no import.meta: each TypeScript module's `import.meta.url` becomes its
+ * own file URL, so paths relative to a module (the .wasm files) stay right.
+ */
+const ownImportMetaUrl = {
+  name: 'own-import-meta-url',
+  setup(build: { onLoad(opts: { filter: RegExp }, cb: (args: { path: string }) => Promise<{ contents: string; loader: string }>): void }) {
+    build.onLoad({ filter: /\.ts$/ }, async (args) => ({
+      contents: (await readFile(args.path, 'utf8')).replaceAll('import.meta.url', JSON.stringify(pathToFileURL(args.path).href)),
+      loader: 'ts',
+    }));
+  },
+};
 
 /** Bundles made (or being made) in this process, by module URL; null: esbuild failed. */
 const bundles = new Map<string, Promise<string | null>>();
@@ -40,7 +54,7 @@ export function prepareModuleWorker(moduleUrl: string): Promise<void> {
         const esbuild = createRequire(join(tsxRoot(moduleUrl), 'package.json'))('esbuild') as EsbuildLike;
         const out = await esbuild.build({
           entryPoints: [fileURLToPath(moduleUrl)], bundle: true, platform: 'node', format: 'cjs', target: 'node20',
-          write: false, logLevel: 'silent', define: { 'import.meta.url': JSON.stringify(moduleUrl) },
+          write: false, logLevel: 'silent', plugins: [ownImportMetaUrl],
         });
         return out.outputFiles?.[0]?.text ?? null;
       } catch {
