@@ -1,7 +1,8 @@
 /**
  * The upper-triangle path of the similarity kernel: upper requests, the mirror into the lower
  * triangle (in the kernel's memory and in plain TypeScript), the pool's symmetric and
- * in-place results, page reservation, and work-balanced row splits. Oracles: the plain
+ * in-place results, memory mapped ahead of time, work-balanced row splits, and the NPY files
+ * streamed in bands. Oracles: the plain
  * TypeScript reference and the shared reference vectors.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
