@@ -2,8 +2,7 @@
  * The upper-triangle path of the similarity kernel: upper requests, the mirror into the lower
  * triangle (in the kernel's memory and in plain TypeScript), the pool's symmetric and
  * in-place results, memory mapped ahead of time, work-balanced row splits, and the NPY files
- * streamed in bands. Oracles: the plain
- * TypeScript reference and the shared reference vectors.
+ * streamed in bands. Oracles: the plain TypeScript reference and the shared reference vectors.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { parseAmc } from '../../src/mocap/amc';
