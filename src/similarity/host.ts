@@ -86,8 +86,14 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
     let lastReport = performance.now();
     for (let r = r0; r < r1; r += chunk) {
       const e = Math.min(r1, r + chunk);
-      if (msg.out) k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
-      else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
+      if (msg.out) {
+        k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
+        if (msg.mirror) {
+          // Part rows start at out.d; the square matrix starts r0 rows earlier.
+          k.mirrorRows(msg.out.d - r0 * cols * 4, cols, r, e);
+          k.mirrorRows(msg.out.s - r0 * cols * 4, cols, r, e);
+        }
+      } else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
       if (e < r1) {
         await yieldToEvents();
         if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }

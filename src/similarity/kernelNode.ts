@@ -4,11 +4,10 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
-import { dirname, join } from 'node:path';
-import { createRequire } from 'node:module';
-import { fileURLToPath, pathToFileURL } from 'node:url';
-import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
+import { fileURLToPath } from 'node:url';
+import { isMainThread, parentPort, Worker, workerData } from 'node:worker_threads';
 import { serveSimilarity } from './host';
+import { prepareModuleWorker, startModuleWorker } from './moduleWorker';
 import { instantiateFromModule, type KernelState, type SimilarityKernel } from './kernel';
 import { SimilarityPool, type WorkerLike } from './pool';
 import { tileShape, type TileRequest } from './tile';
@@ -66,29 +65,52 @@ export function distanceMatrices(
  * workers (for the bench and tests). `shared` defaults to true: Node always has
  * SharedArrayBuffer.
  */
-export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number } = {}): Promise<SimilarityPool> {
+export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number; memory?: WebAssembly.Memory } = {}): Promise<SimilarityPool> {
   const workers = opts.workers ?? Math.max(1, availableParallelism());
+  await prepareModuleWorker(import.meta.url);
   return SimilarityPool.create({
     workers,
     shared: opts.shared ?? true,
     sharedWindowBytes: opts.sharedWindowBytes,
+    memory: opts.memory,
     createWorker: () => nodeWorker(),
   });
 }
 
+// Plain JavaScript, so the thread starts in tens of milliseconds (no TypeScript loader).
+const PREFAULT_CODE = `
+const { parentPort, workerData } = require('node:worker_threads');
+const words = new Int32Array(workerData.memory.buffer);
+for (let at = workerData.from; at < workerData.to; at += 4096) Atomics.add(words, at >> 2, 0);
+parentPort.postMessage('done');
+`;
+
+/**
+ * Grows a shared memory to `bytes` and writes each new 4 KiB page once (an atomic add of 0)
+ * on a separate thread, so the operating system maps the pages while the caller does
+ * something else (parsing a file): a first touch costs about 3 ms per MB on some virtual
+ * machines, more than the kernel needs to fill the page. Resolves when they are mapped.
+ */
+export function prefaultMemory(memory: WebAssembly.Memory, bytes: number): Promise<void> {
+  const from = memory.buffer.byteLength;
+  const pages = Math.ceil((bytes - from) / PAGE_BYTES);
+  if (!(pages > 0)) return Promise.resolve();
+  memory.grow(pages);
+  const w = new Worker(PREFAULT_CODE, { eval: true, workerData: { memory, from, to: memory.buffer.byteLength } });
+  return new Promise<void>((resolve) => {
+    const done = () => { resolve(); void w.terminate(); };
+    w.once('message', done);
+    w.once('error', done); // only a missed head start: the pages fault in later
+  });
+}
+
+const PAGE_BYTES = 65536;
+
 const HOST_ROLE = 'similarity-host';
 
 function nodeWorker(): WorkerLike {
-  // The worker runs this very module. Under tsx or vitest it is TypeScript, which a bare
-  // worker cannot load, so the worker first registers tsx's loader when it is there.
-  const self = import.meta.url;
-  let code = `import(${JSON.stringify(self)})`;
-  if (self.endsWith('.ts')) {
-    const tsxRoot = dirname(createRequire(self).resolve('tsx/package.json'));
-    const tsx = pathToFileURL(join(tsxRoot, 'dist', 'esm', 'api', 'index.mjs')).href;
-    code = `import(${JSON.stringify(tsx)}).then((api) => { api.register(); return import(${JSON.stringify(self)}); })`;
-  }
-  const w = new Worker(code, { eval: true, execArgv: [], workerData: { role: HOST_ROLE } });
+  // The worker runs this very module (see the end of this file).
+  const w = startModuleWorker(import.meta.url, { role: HOST_ROLE }, { bundle: true });
   return {
     postMessage: (m, transfer) => w.postMessage(m, transfer as never),
     addEventListener: (type, listener) => {

@@ -26,9 +26,10 @@ export type ToWorker =
   /**
    * Rows [r0, r1) of the tile `req` (row indices into tileShape(req).rows). Without a shared
    * memory, `reuse` hands back the buffers of the worker's previous result (fresh memory is
-   * slow to fault in).
+   * slow to fault in). `mirror` (shared memory, a square upper request computed in one pass):
+   * after each chunk, copy its rows into the lower triangle (SimilarityKernel.mirrorRows).
    */
-  | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[] }
+  | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[]; mirror?: boolean }
   /** Stop part `id` at the next chunk boundary (answered by 'cancelled' or its 'result'). */
   | { type: 'cancel'; id: number };
 

@@ -5,13 +5,15 @@
  *
  * When the page is cross-origin isolated the workers share one WebAssembly.Memory: Ψ is
  * written into it once, every worker writes its rows of D and D* straight into one output
- * window and the page copies the window out (STACK.md: ~5× faster than transferring arrays).
+ * window and the page copies the window out (about 5× faster than transferring arrays,
+ * docs/similarity-kernel.md §5).
  * Otherwise each worker keeps its own copy of Ψ and transfers its rows back. Outputs larger
  * than the window are computed in passes of rows, so the shared memory stays bounded.
  */
 import { kernelScratchBytes, planTerms } from './kernel';
 import type { FromWorker, SharedOut, ToWorker } from './messages';
-import { tileShape, type TileRequest } from './tile';
+import { fillLowerFromUpper } from './symmetric';
+import { splitRows, tileShape, type TileRequest } from './tile';
 
 export type { TileRequest } from './tile';
 
@@ -31,6 +33,11 @@ export interface SimilarityPoolOptions {
   createWorker?: () => WorkerLike;
   /** Shared mode: bytes of D + D* computed per pass (default 128 MiB). */
   sharedWindowBytes?: number;
+  /**
+   * Shared mode: the memory to use (from sharedSimilarityMemory), e.g. one whose pages a
+   * caller maps ahead of time; default a new one.
+   */
+  memory?: WebAssembly.Memory;
 }
 
 export interface PoolState {
@@ -50,6 +57,17 @@ export interface ComputeOptions {
    * often should pass its buffers back in.
    */
   out?: { D: Float32Array; Dstar: Float32Array };
+  /**
+   * The request is square (i0 = j0, i1 = j1): only its upper triangle is computed and the
+   * lower one is copied from it (D and D* are symmetric), about half the work.
+   */
+  symmetric?: boolean;
+  /**
+   * Shared memory only: the result arrays are views of the workers' memory, valid until the
+   * next compute(), setState() or dispose(). No copy of the result and no fresh
+   * pages to fault in: what a caller that reads the result once wants (the CLI).
+   */
+  inPlace?: boolean;
 }
 
 export interface TileResult {
@@ -95,6 +113,8 @@ interface Job {
   /** Shared mode: where the pass writes. */
   outD: number;
   outS: number;
+  symmetric: boolean;
+  inPlace: boolean;
 }
 
 interface Part {
@@ -117,6 +137,11 @@ interface PendingState {
   weights: Float64Array;
   nFrames: number;
   nJoints: number;
+}
+
+/** A shared memory of the size similarity.shared.wasm declares (for SimilarityPoolOptions.memory). */
+export function sharedSimilarityMemory(): WebAssembly.Memory {
+  return new WebAssembly.Memory({ initial: 2, maximum: MAX_PAGES, shared: true });
 }
 
 function defaultWorker(): WorkerLike {
@@ -155,7 +180,7 @@ export class SimilarityPool {
     const nav = (globalThis as { navigator?: { hardwareConcurrency?: number } }).navigator;
     const n = Math.max(1, Math.floor(opts.workers ?? nav?.hardwareConcurrency ?? 2));
     const shared = opts.shared ?? ((globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true);
-    const memory = shared ? new WebAssembly.Memory({ initial: 2, maximum: MAX_PAGES, shared: true }) : null;
+    const memory = shared ? opts.memory ?? sharedSimilarityMemory() : null;
     const make = opts.createWorker ?? defaultWorker;
     const slots: Slot[] = [];
     let pool: SimilarityPool | null = null;
@@ -235,6 +260,14 @@ export class SimilarityPool {
       req.i0 < 0 || req.j0 < 0 || req.i1 > nFrames || req.j1 > nFrames || req.i1 < req.i0 || req.j1 < req.j0) {
       return Promise.reject(new Error(`SimilarityPool.compute: tile [${req.i0}, ${req.i1}) × [${req.j0}, ${req.j1}) step ${step} is not inside the ${nFrames} frames`));
     }
+    const symmetric = opts.symmetric === true;
+    const inPlace = opts.inPlace === true;
+    if (symmetric && (req.i0 !== req.j0 || req.i1 !== req.j1)) {
+      return Promise.reject(new Error('SimilarityPool.compute: symmetric needs a square request (i0 = j0, i1 = j1)'));
+    }
+    if (inPlace && (!this.shared || opts.out)) {
+      return Promise.reject(new Error('SimilarityPool.compute: inPlace needs a shared memory and no opts.out'));
+    }
     this.supersede('superseded by a newer request');
     const { rows, cols } = tileShape(req);
     if (opts.signal?.aborted) return Promise.reject(abortError('similarity request aborted'));
@@ -244,11 +277,14 @@ export class SimilarityPool {
       return Promise.reject(new Error(`SimilarityPool.compute: opts.out arrays must be distinct and hold ${rows} × ${cols} values`));
     }
     return new Promise<TileResult>((resolve, reject) => {
+      const none = new Float32Array(0);
       const job: Job = {
-        id: this.nextId++, req: { i0: req.i0, i1: req.i1, j0: req.j0, j1: req.j1, step }, rows, cols,
-        D: out ? out.D.subarray(0, n) : new Float32Array(n), Dstar: out ? out.Dstar.subarray(0, n) : new Float32Array(n),
+        id: this.nextId++, req: { i0: req.i0, i1: req.i1, j0: req.j0, j1: req.j1, step, upper: symmetric || req.upper === true }, rows, cols,
+        D: inPlace ? none : out ? out.D.subarray(0, n) : new Float32Array(n),
+        Dstar: inPlace ? none : out ? out.Dstar.subarray(0, n) : new Float32Array(n),
         resolve, reject, onProgress: opts.onProgress, signal: opts.signal, settled: false,
         passStart: 0, passEnd: 0, partsLeft: 0, rowsFinished: 0, outD: 0, outS: 0,
+        symmetric, inPlace,
       };
       if (opts.signal) {
         job.onAbort = () => this.abort(job, abortError('similarity request aborted'));
@@ -359,7 +395,8 @@ export class SimilarityPool {
     let scratch0 = 0;
     const scratchBytes = align64(kernelScratchBytes(cols, st.nJoints));
     if (this.memory) {
-      const passRows = Math.max(1, Math.floor(this.windowBytes / (8 * cols)));
+      // In place: one pass, whatever its size (the caller reads the memory itself).
+      const passRows = job.inPlace ? job.rows : Math.max(1, Math.floor(this.windowBytes / (8 * cols)));
       end = Math.min(job.rows, start + passRows);
       const n = end - start;
       job.outD = st.psiEnd;
@@ -371,11 +408,14 @@ export class SimilarityPool {
     job.passEnd = end;
     const rows = end - start;
     const nParts = Math.min(this.slots.length, rows);
-    job.partsLeft = nParts;
+    // Parts of equal work: on an upper triangle the first rows are the longest.
+    const bounds = splitRows(job.req, start, end, nParts);
+    job.partsLeft = 0;
     job.rowsFinished = 0;
     for (let k = 0; k < nParts; k++) {
-      const r0 = start + Math.floor((rows * k) / nParts);
-      const r1 = start + Math.floor((rows * (k + 1)) / nParts);
+      const r0 = bounds[k]!;
+      const r1 = bounds[k + 1]!;
+      if (r1 <= r0) continue;
       const slot = this.slots[k]!;
       slot.part = { job, r0, r1, rowsDone: 0 };
       let out: SharedOut | undefined;
@@ -385,12 +425,14 @@ export class SimilarityPool {
       }
       let msg: ToWorker;
       let transfer: ArrayBuffer[] = [];
-      if (out) msg = { type: 'tile', id: job.id, req: job.req, r0, r1, out };
+      // In place, one pass: each worker mirrors its rows into the lower triangle itself.
+      if (out) msg = { type: 'tile', id: job.id, req: job.req, r0, r1, out, mirror: job.symmetric && job.inPlace };
       else {
         transfer = slot.spare;
         slot.spare = [];
         msg = { type: 'tile', id: job.id, req: job.req, r0, r1, reuse: transfer };
       }
+      job.partsLeft++;
       this.outstanding++;
       slot.worker.postMessage(msg, transfer);
     }
@@ -447,7 +489,7 @@ export class SimilarityPool {
 
   private finishPass(job: Job): void {
     const cols = job.cols;
-    if (this.memory) {
+    if (this.memory && !job.inPlace) {
       const n = (job.passEnd - job.passStart) * cols;
       const buf = this.memory.buffer;
       job.D.set(new Float32Array(buf, job.outD, n), job.passStart * cols);
@@ -461,6 +503,20 @@ export class SimilarityPool {
         this.abort(job, e);
       }
       return;
+    }
+    if (job.symmetric && !job.inPlace) {
+      fillLowerFromUpper(job.D, job.rows);
+      fillLowerFromUpper(job.Dstar, job.rows);
+    }
+    this.resolveJob(job);
+  }
+
+  private resolveJob(job: Job): void {
+    const cols = job.cols;
+    if (job.inPlace) {
+      const buf = this.memory!.buffer;
+      job.D = new Float32Array(buf, job.outD, job.rows * cols);
+      job.Dstar = new Float32Array(buf, job.outS, job.rows * cols);
     }
     this.current = null;
     this.settle(job);

@@ -186,7 +186,7 @@ describeData('analyze on real CMU trials', () => {
     expect(r.symmetricFraction).toBeCloseTo(symmetricShare(s, 12), 12);
     expect(r.symmetricFraction).toBeLessThan(0.2);
     // Stage timings are milliseconds of this run: each one a part of the wall time the test saw.
-    const stages = ['parse_ms', 'state_ms', 'kernel_init_ms', 'similarity_ms', 'analysis_ms', 'write_ms'];
+    const stages = ['parse_ms', 'state_ms', 'similarity_ms', 'analysis_ms', 'write_ms'];
     expect(Object.keys(r.timings).sort()).toEqual([...stages].sort());
     for (const k of stages) expect(Number.isFinite(r.timings[k]), k).toBe(true);
     expect(Math.min(...stages.map((k) => r.timings[k]))).toBeGreaterThanOrEqual(0);

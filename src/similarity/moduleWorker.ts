@@ -1,0 +1,77 @@
+/**
+ * Node only: a worker_threads Worker that runs a given module of this project. Under tsx or
+ * vitest the module is TypeScript, which a bare worker cannot load. Two ways in:
+ *
+ * - `bundle` (after prepareModuleWorker): the module and what it imports, bundled once per
+ *   process by esbuild (which tsx brings) into one script the worker evaluates, so the worker
+ *   starts in tens of milliseconds.
+ * - otherwise the worker registers tsx's loader first (a few hundred milliseconds per worker:
+ *   fine for long-lived workers).
+ */
+import { readFile } from 'node:fs/promises';
+import { dirname, join } from 'node:path';
+import { createRequire } from 'node:module';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { Worker } from 'node:worker_threads';
+
+interface EsbuildLike {
+  build(opts: Record<string, unknown>): Promise<{ outputFiles?: Array<{ text: string }> }>;
+}
+
+/**
+ * A CommonJS bundle has no import.meta: each TypeScript module's `import.meta.url` becomes its
+ * own file URL, so paths relative to a module (the .wasm files) stay right.
+ */
+const ownImportMetaUrl = {
+  name: 'own-import-meta-url',
+  setup(build: { onLoad(opts: { filter: RegExp }, cb: (args: { path: string }) => Promise<{ contents: string; loader: string }>): void }) {
+    build.onLoad({ filter: /\.ts$/ }, async (args) => ({
+      contents: (await readFile(args.path, 'utf8')).replaceAll('import.meta.url', JSON.stringify(pathToFileURL(args.path).href)),
+      loader: 'ts',
+    }));
+  },
+};
+
+/** Bundles made (or being made) in this process, by module URL; null: esbuild failed. */
+const bundles = new Map<string, Promise<string | null>>();
+const ready = new Map<string, string | null>();
+
+function tsxRoot(moduleUrl: string): string {
+  return dirname(createRequire(moduleUrl).resolve('tsx/package.json'));
+}
+
+/**
+ * Bundles a module for startModuleWorker(…, { bundle: true }) as one CommonJS script, in
+ * esbuild's own process (this thread stays free, e.g. to parse a file meanwhile). Resolves
+ * once the bundle is there; without esbuild the workers fall back to tsx's loader.
+ */
+export function prepareModuleWorker(moduleUrl: string): Promise<void> {
+  if (!moduleUrl.endsWith('.ts')) return Promise.resolve();
+  let p = bundles.get(moduleUrl);
+  if (!p) {
+    p = (async () => {
+      try {
+        const esbuild = createRequire(join(tsxRoot(moduleUrl), 'package.json'))('esbuild') as EsbuildLike;
+        const out = await esbuild.build({
+          entryPoints: [fileURLToPath(moduleUrl)], bundle: true, platform: 'node', format: 'cjs', target: 'node20',
+          write: false, logLevel: 'silent', plugins: [ownImportMetaUrl],
+        });
+        return out.outputFiles?.[0]?.text ?? null;
+      } catch {
+        return null;
+      }
+    })();
+    bundles.set(moduleUrl, p);
+    void p.then((code) => ready.set(moduleUrl, code));
+  }
+  return p.then(() => {});
+}
+
+export function startModuleWorker(moduleUrl: string, workerData: unknown, opts: { bundle?: boolean } = {}): Worker {
+  if (!moduleUrl.endsWith('.ts')) return new Worker(new URL(moduleUrl), { workerData });
+  const bundled = opts.bundle ? ready.get(moduleUrl) ?? null : null;
+  if (bundled) return new Worker(bundled, { eval: true, execArgv: [], workerData });
+  const tsx = pathToFileURL(join(tsxRoot(moduleUrl), 'dist', 'esm', 'api', 'index.mjs')).href;
+  const code = `import(${JSON.stringify(tsx)}).then((api) => { api.register(); return import(${JSON.stringify(moduleUrl)}); })`;
+  return new Worker(code, { eval: true, execArgv: [], workerData });
+}
