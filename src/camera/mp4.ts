@@ -1,7 +1,8 @@
 /**
  * MP4 / QuickTime (ISO base media file format): the first video track's samples from its
- * sample tables (stts, ctts, stss, stsc, stsz, stco/co64). H.264 (avc1/avc3) and VP9 (vp09)
- * tracks; fragmented files (moof) are not read here.
+ * sample tables (stts, ctts, stss, stsc, stsz, stco/co64), or, in a fragmented file (what
+ * MediaRecorder writes), from its movie fragments (moof: tfhd, tfdt, trun, with the trex
+ * defaults). H.264 (avc1/avc3) and VP9 (vp09) tracks.
  */
 import { UnsupportedVideo, type EncodedSample, type VideoTrack } from './videoTrack';
 
@@ -35,7 +36,6 @@ export function readMp4Video(bytes: Uint8Array, file: string): VideoTrack {
   const top = boxesIn(0, bytes.length);
   const moov = top.find((b) => b.type === 'moov');
   if (!moov) bad('no moov box');
-  if (top.some((b) => b.type === 'moof')) throw new UnsupportedVideo(file, 'fragmented MP4 is not supported');
   const trak = boxesIn(moov!.dataStart, moov!.end).filter((b) => b.type === 'trak').find((t) => {
     const hdlr = path(t, 'mdia', 'hdlr');
     return hdlr !== undefined && String.fromCharCode(...bytes.subarray(hdlr.dataStart + 8, hdlr.dataStart + 12)) === 'vide';
@@ -66,6 +66,71 @@ export function readMp4Video(bytes: Uint8Array, file: string): VideoTrack {
     codec = `vp09.${two(bytes[d]!)}.${two(bytes[d + 1]!)}.${two(bytes[d + 2]! >> 4)}`;
   } else {
     throw new UnsupportedVideo(file, `video codec "${entry.type}" is not supported (H.264 or VP9 are)`);
+  }
+
+  const fragments = top.filter((b) => b.type === 'moof');
+  if (fragments.length > 0) {
+    const trackId = u32((path(trak, 'tkhd') ?? bad('no tkhd')).dataStart + (bytes[path(trak, 'tkhd')!.dataStart] === 1 ? 20 : 12));
+    const samples = fragmentSamples(fragments, trackId);
+    return { container: 'mp4', codec, codedWidth, codedHeight, description, samples: finishSamples(samples, timescale) };
+  }
+
+  /** Samples of the track's movie fragments, times in the track's timescale. */
+  function fragmentSamples(moofs: Box[], trackId: number): RawSample[] {
+    // Defaults for the track from mvex/trex, overridden per fragment by tfhd.
+    const trex = boxesIn(moov!.dataStart, moov!.end).filter((b) => b.type === 'mvex')
+      .flatMap((m) => boxesIn(m.dataStart, m.end)).find((b) => b.type === 'trex' && u32(b.dataStart + 4) === trackId);
+    const trexDuration = trex ? u32(trex.dataStart + 12) : 0;
+    const trexSize = trex ? u32(trex.dataStart + 16) : 0;
+    const trexFlags = trex ? u32(trex.dataStart + 20) : 0;
+    const out: RawSample[] = [];
+    let nextDts = 0;
+    for (const moof of moofs) {
+      for (const traf of boxesIn(moof.dataStart, moof.end).filter((b) => b.type === 'traf')) {
+        const tfhd = child(traf, 'tfhd') ?? bad('no tfhd');
+        const hf = u32(tfhd.dataStart) & 0xffffff;
+        if (u32(tfhd.dataStart + 4) !== trackId) continue;
+        let o = tfhd.dataStart + 8;
+        let base = moof.start; // default-base-is-moof, and the first traf's base otherwise
+        if (hf & 0x1) { base = u32(o) * 2 ** 32 + u32(o + 4); o += 8; }
+        if (hf & 0x2) o += 4;
+        let defDuration = trexDuration;
+        let defSize = trexSize;
+        let defFlags = trexFlags;
+        if (hf & 0x8) { defDuration = u32(o); o += 4; }
+        if (hf & 0x10) { defSize = u32(o); o += 4; }
+        if (hf & 0x20) { defFlags = u32(o); o += 4; }
+        const tfdt = child(traf, 'tfdt');
+        if (tfdt) nextDts = bytes[tfdt.dataStart] === 1 ? u32(tfdt.dataStart + 4) * 2 ** 32 + u32(tfdt.dataStart + 8) : u32(tfdt.dataStart + 4);
+        let dataEnd = base;
+        for (const trun of boxesIn(traf.dataStart, traf.end).filter((b) => b.type === 'trun')) {
+          const version = bytes[trun.dataStart]!;
+          const rf = u32(trun.dataStart) & 0xffffff;
+          const n = u32(trun.dataStart + 4);
+          let p = trun.dataStart + 8;
+          let offset = dataEnd;
+          if (rf & 0x1) { offset = base + (u32(p) | 0); p += 4; }
+          let firstFlags: number | null = null;
+          if (rf & 0x4) { firstFlags = u32(p); p += 4; }
+          for (let k = 0; k < n; k++) {
+            let duration = defDuration;
+            let size = defSize;
+            let flags = k === 0 && firstFlags !== null ? firstFlags : defFlags;
+            let cto = 0;
+            if (rf & 0x100) { duration = u32(p); p += 4; }
+            if (rf & 0x200) { size = u32(p); p += 4; }
+            if (rf & 0x400) { flags = u32(p); p += 4; if (k === 0 && firstFlags !== null) flags = firstFlags; }
+            if (rf & 0x800) { const raw = u32(p); cto = version === 1 ? raw | 0 : raw; p += 4; }
+            // sample_is_non_sync_sample is bit 16 of the sample flags.
+            out.push({ pts: nextDts + cto, key: (flags & 0x10000) === 0, offset, size });
+            offset += size;
+            nextDts += duration;
+          }
+          dataEnd = offset;
+        }
+      }
+    }
+    return out;
   }
 
   // Sizes.
@@ -123,18 +188,28 @@ export function readMp4Video(bytes: Uint8Array, file: string): VideoTrack {
   const key = new Uint8Array(count).fill(stss ? 0 : 1);
   if (stss) for (let e = 0, n = u32(stss.dataStart + 4); e < n; e++) { const s = u32(stss.dataStart + 8 + 4 * e) - 1; if (s < count) key[s] = 1; }
 
-  // Times from the first presented frame (composition offsets may start above zero).
-  let first = Infinity;
-  for (let s = 0; s < count; s++) first = Math.min(first, pts[s]!);
-  const us = (v: number) => Math.round(((v - first) * 1e6) / timescale);
-  const samples: EncodedSample[] = [];
-  for (let s = 0; s < count; s++) {
-    if (offsets[s]! + size(s) > bytes.length) break; // a file cut short: keep the whole samples
-    samples.push({ timestamp: us(pts[s]!), duration: 0, key: key[s] === 1, offset: offsets[s]!, size: size(s) });
+  const raw: RawSample[] = [];
+  for (let s = 0; s < count; s++) raw.push({ pts: pts[s]!, key: key[s] === 1, offset: offsets[s]!, size: size(s) });
+  return { container: 'mp4', codec, codedWidth, codedHeight, description, samples: finishSamples(raw, timescale) };
+
+  /** Microsecond times from the first presented frame, durations, and the whole samples only. */
+  function finishSamples(raw: RawSample[], scale: number): EncodedSample[] {
+    // Composition offsets may start above zero: times count from the first presented frame.
+    let first = Infinity;
+    for (const r of raw) first = Math.min(first, r.pts);
+    const us = (v: number) => Math.round(((v - first) * 1e6) / scale);
+    const samples: EncodedSample[] = [];
+    for (const r of raw) {
+      if (r.offset + r.size > bytes.length) break; // a file cut short: keep the whole samples
+      samples.push({ timestamp: us(r.pts), duration: 0, key: r.key, offset: r.offset, size: r.size });
+    }
+    if (samples.length === 0) throw new UnsupportedVideo(file, 'the video track has no frames');
+    if (!samples[0]!.key) bad('the first frame is not a key frame');
+    const order = samples.map((_, i) => i).sort((a, b) => samples[a]!.timestamp - samples[b]!.timestamp);
+    for (let i = 0; i + 1 < order.length; i++) samples[order[i]!]!.duration = samples[order[i + 1]!]!.timestamp - samples[order[i]!]!.timestamp;
+    return samples;
   }
-  if (samples.length === 0) throw new UnsupportedVideo(file, 'the video track has no frames');
-  if (!samples[0]!.key) bad('the first frame is not a key frame');
-  const order = samples.map((_, i) => i).sort((a, b) => samples[a]!.timestamp - samples[b]!.timestamp);
-  for (let i = 0; i + 1 < order.length; i++) samples[order[i]!]!.duration = samples[order[i + 1]!]!.timestamp - samples[order[i]!]!.timestamp;
-  return { container: 'mp4', codec, codedWidth, codedHeight, description, samples };
 }
+
+/** One sample before timing is finished: presentation time in the track's timescale. */
+interface RawSample { pts: number; key: boolean; offset: number; size: number }

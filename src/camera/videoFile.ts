@@ -8,8 +8,9 @@
  *   for await (const { frame, index, time } of v.frames()) { …; frame.close() or transfer it }
  *
  * WebM and MP4 files are demuxed here (demux.ts) and decoded by WebCodecs' VideoDecoder: every
- * decoded frame comes out, none is skipped. Other files the browser can play (Ogg, …) are read
- * by seeking the <video> element in steps of 1/SEEK_FPS s and keeping each new frame.
+ * decoded frame comes out, none is skipped. Other files the browser can play (another codec,
+ * Ogg, …) are read by seeking the <video> element in steps of 1/SEEK_FPS s and keeping each new
+ * frame: as repeatable as the browser's seeking is.
  */
 import { readVideoTrack } from './demux';
 import { UnsupportedVideo, type VideoTrack } from './videoTrack';
@@ -172,12 +173,42 @@ async function knownDuration(video: HTMLVideoElement): Promise<number> {
   return d > 0 ? d : 0;
 }
 
+/**
+ * Seeks and waits until the frame at `t` is the one the element shows: 'seeked' says the seek
+ * is done, and (where the browser has it) the video-frame callback that follows says the new
+ * frame was handed to the compositor — without it, a busy page sometimes still shows the frame
+ * from before the seek. The callback is not promised for a seek that lands on the frame already
+ * shown, so after 'seeked' it gets a grace of SEEK_FRAME_GRACE_MS.
+ */
 function seek(video: HTMLVideoElement, t: number): Promise<void> {
   return new Promise((resolve, reject) => {
-    const done = () => { video.removeEventListener('seeked', done); video.removeEventListener('error', fail); resolve(); };
-    const fail = () => { video.removeEventListener('seeked', done); video.removeEventListener('error', fail); reject(new Error(video.error?.message || 'seek failed')); };
-    video.addEventListener('seeked', done);
+    let seeked = false;
+    let presented = typeof video.requestVideoFrameCallback !== 'function';
+    let grace: ReturnType<typeof setTimeout> | undefined;
+    const finish = () => {
+      if (!seeked || !presented) return;
+      clearTimeout(grace);
+      video.removeEventListener('seeked', onSeeked);
+      video.removeEventListener('error', fail);
+      resolve();
+    };
+    const onSeeked = () => {
+      seeked = true;
+      if (!presented) grace = setTimeout(() => { presented = true; finish(); }, SEEK_FRAME_GRACE_MS);
+      finish();
+    };
+    const fail = () => {
+      clearTimeout(grace);
+      video.removeEventListener('seeked', onSeeked);
+      video.removeEventListener('error', fail);
+      reject(new Error(video.error?.message || 'seek failed'));
+    };
+    if (!presented) video.requestVideoFrameCallback(() => { presented = true; finish(); });
+    video.addEventListener('seeked', onSeeked);
     video.addEventListener('error', fail);
     video.currentTime = t;
   });
 }
+
+/** How long after 'seeked' the seeking reader waits for the new frame to be presented. */
+const SEEK_FRAME_GRACE_MS = 250;

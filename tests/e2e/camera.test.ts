@@ -620,17 +620,30 @@ describe('camera panel with video files', () => {
     for (let k = 1; k < a.frames.length; k++) expect(a.frames[k]!.t).toBeGreaterThan(a.frames[k - 1]!.t);
     expect(a.frames.some((f) => f.area > 2000)).toBe(true);
 
-    // A file the page does not demux (a fragmented MP4, as MediaRecorder writes one) is stepped
-    // through by seeking the browser's player: 30 steps a second, the same result every time.
-    if (await page.evaluate(() => MediaRecorder.isTypeSupported('video/mp4'))) {
-      const fragmented = { name: 'recorded.mp4', mimeType: 'video/mp4', buffer: Buffer.from(await recordedClip(page, 'video/mp4')) };
+    // A fragmented MP4 (what MediaRecorder writes) is demuxed from its movie fragments and
+    // decoded frame by frame too: the same result every time.
+    if (await page.evaluate(() => MediaRecorder.isTypeSupported('video/mp4;codecs=avc1'))) {
+      const fragmented = { name: 'recorded.mp4', mimeType: 'video/mp4', buffer: Buffer.from(await recordedClip(page, 'video/mp4;codecs=avc1')) };
       const x = await analyseFile(page, fragmented);
-      expect(x.dataset.videoMethod).toBe('seek');
+      expect(x.dataset.videoMethod).toBe('decoder');
       expect(x.frames.length).toBeGreaterThan(20);
+      for (let k = 1; k < x.frames.length; k++) expect(x.frames[k]!.t).toBeGreaterThan(x.frames[k - 1]!.t);
       expect(x.frames.some((f) => f.area > 2000)).toBe(true);
       expectSameAnalysis(x, await analyseFile(page, fragmented));
     } else {
-      console.warn('[camera e2e] this Chromium records no MP4: the seeking fallback is not exercised');
+      console.warn('[camera e2e] this Chromium records no H.264 MP4: fragmented MP4 is not exercised');
+    }
+    // A codec the page does not hand to the decoder (AV1 in MP4) is stepped through by seeking
+    // the browser's player, 30 steps a second, each step waiting for its frame to be shown.
+    if (await page.evaluate(() => MediaRecorder.isTypeSupported('video/mp4;codecs=av01'))) {
+      const av1 = { name: 'recorded-av1.mp4', mimeType: 'video/mp4', buffer: Buffer.from(await recordedClip(page, 'video/mp4;codecs=av01')) };
+      const y = await analyseFile(page, av1);
+      expect(y.dataset.videoMethod).toBe('seek');
+      expect(y.frames.length).toBeGreaterThan(20);
+      for (let k = 1; k < y.frames.length; k++) expect(y.frames[k]!.t).toBeGreaterThan(y.frames[k - 1]!.t);
+      expect(y.frames.some((f) => f.area > 2000)).toBe(true);
+    } else {
+      console.warn('[camera e2e] this Chromium records no AV1 MP4: the seeking fallback is not exercised');
     }
   }, 300_000);
 
