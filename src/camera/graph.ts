@@ -6,6 +6,7 @@
  * angle that gives the same distance.
  */
 import { analyzeMotion, distanceToAngle, type GraphThresholds, type MotionAnalysis } from '../graph';
+import { analysisInput, distancesOfSimilarities } from '../graph/input';
 
 /** Overlap levels that play the roles of the mocap thresholds (MATH.md §4, §10) for masks. */
 export interface MaskGraphLevels {
@@ -50,11 +51,5 @@ export function maskThresholds(levels: MaskGraphLevels = DEFAULT_MASK_LEVELS): P
  */
 export function bodyImageGraph(z: Float32Array, zStar: Float32Array, n: number, fps: number, levels?: MaskGraphLevels, frameStep = 1): MotionAnalysis {
   if (z.length !== n * n || zStar.length !== n * n) throw new RangeError(`mask graph: Z and Z* must hold n × n = ${n * n} values`);
-  const D = new Float32Array(n * n);
-  const Dstar = new Float32Array(n * n);
-  for (let k = 0; k < n * n; k++) {
-    D[k] = 1 - z[k]!;
-    Dstar[k] = 1 - zStar[k]!;
-  }
-  return analyzeMotion({ D, Dstar, n, fps, frameStep }, maskThresholds(levels));
+  return analyzeMotion(analysisInput({ ...distancesOfSimilarities(z, zStar), n, fps }, { frameOffset: 1, frameStep }), maskThresholds(levels));
 }

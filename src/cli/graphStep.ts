@@ -4,6 +4,7 @@
  */
 import type { BodyState } from '../mocap/state';
 import { analyzeMotion, toDot, toGraphML, type GraphThresholds } from '../graph';
+import { analysisInput } from '../graph/input';
 
 export interface GraphStepInput {
   D: Float32Array;
@@ -24,17 +25,12 @@ export async function analyzeClipGraph(input: GraphStepInput): Promise<{ json: R
   const { fileFrames, ovStep, state } = input;
   // Rows of the overview are every ovStep-th used frame; used frames are evenly spaced in the file.
   const frameStep = fileFrames.length > 1 ? (fileFrames[1]! - fileFrames[0]!) * ovStep : 1;
-  const pick = (a: Float64Array, width: number) => {
-    const o = new Float64Array(input.n * width);
-    for (let r = 0; r < input.n; r++) o.set(a.subarray(r * ovStep * width, r * ovStep * width + width), r * width);
-    return o;
-  };
   const options: Partial<GraphThresholds> = input.thetaSymmetric !== undefined ? { thetaS: input.thetaSymmetric } : {};
-  const a = analyzeMotion({
-    D: input.D, Dstar: input.Dstar, n: input.n, fps: input.fps,
-    rootXZ: pick(state.rootXZ, 2), heading: pick(state.heading, 1),
-    frameOffset: fileFrames[0]!, frameStep,
-  }, options);
+  const a = analyzeMotion(analysisInput(
+    { D: input.D, Dstar: input.Dstar, n: input.n, fps: input.fps },
+    { frameOffset: fileFrames[0]!, frameStep },
+    { rootXZ: state.rootXZ, heading: state.heading, step: ovStep },
+  ), options);
   return {
     json: { motifs: a.motifs, classification: a.classification, graph: a.graph },
     dot: toDot(a.graph, 'motion_graph', a.motifs),
