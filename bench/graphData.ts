@@ -12,7 +12,7 @@ import { clipFromAmc } from '../src/mocap/clip';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../src/mocap/state';
 import { distanceTileReference } from '../src/similarity/reference';
 import { distanceMatrices } from '../src/similarity/kernelNode';
-import { synthesize, type SynthParams, type SynthResult } from '../src/mocap/synth';
+import { clipFromSynth, synthesize, type SynthParams, type SynthResult } from '../src/mocap/synth';
 
 export interface TrialMatrices {
   state: BodyState;
@@ -100,9 +100,7 @@ export const REAL_TRIALS = [
 /** A synthesised gallery motion read through the real parser path, with its D and D*. */
 export function loadSynth(name: string, params: SynthParams = {}, step = 1): TrialMatrices & { synth: SynthResult } {
   const synth = synthesize(name, params);
-  const sk = parseAsf(synth.asf, `${name}.asf`);
-  const motion = parseAmc(synth.amc, sk, `${name}.amc`);
-  let state = bodyState(clipFromAmc(sk, motion, name, synth.fps));
+  let state = bodyState(clipFromSynth(synth));
   if (step > 1) state = selectFrames(state, 0, state.nFrames, step);
   const { D, Dstar } = fullMatrices(state);
   return { state, D, Dstar, n: state.nFrames, fps: state.fps, frameOffset: 1, step, synth };

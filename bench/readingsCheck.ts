@@ -194,7 +194,7 @@ export function readSegmentAlone(m: TrialMatrices, from: number, to: number): Mo
 }
 
 /**
- * What each synthetic gallery motion is by construction (src/mocap/synth.ts: the motif it was
+ * What each synthetic gallery motion is by construction (src/mocap/synth/: the motif it was
  * built to show): its whole-clip label and the graph shape of that motif. The side kicks show
  * three motifs (thesis 3.5.6), so they are judged by their graph and the anti-palindromic turn.
  */

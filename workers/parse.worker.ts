@@ -5,11 +5,11 @@
  */
 /// <reference lib="webworker" />
 import { parseAsf, type AsfSkeleton } from '../src/mocap/asf';
-import { AmcParser, parseAmc } from '../src/mocap/amc';
+import { AmcParser } from '../src/mocap/amc';
 import { clipFromAmc } from '../src/mocap/clip';
 import { parseBvh } from '../src/mocap/bvh';
 import { InputError } from '../src/mocap/errors';
-import { synthesize, SYNTH_MOTIONS } from '../src/mocap/synth';
+import { clipFromSynth, synthesize, SYNTH_MOTIONS } from '../src/mocap/synth';
 import { prepareClip } from '../src/app/prepare';
 import { clipTransfers, type ParseReply, type ParseRequest } from '../src/app/clipData';
 
@@ -83,9 +83,7 @@ async function handle(req: ParseRequest): Promise<void> {
       const info = SYNTH_MOTIONS.find((m) => m.name === req.name);
       if (!info) throw new InputError(req.name, 0, `no synthetic motion called "${req.name}"`);
       const s = synthesize(req.name);
-      const sk = parseAsf(s.asf, `${req.name}.asf`);
-      const motion = parseAmc(s.amc, sk, `${req.name}.amc`);
-      const clip = clipFromAmc(sk, motion, req.name, s.fps);
+      const clip = clipFromSynth(s);
       const parsed = prepareClip(clip, 'synth', req.name, [`${req.name}.asf`, `${req.name}.amc`]);
       parsed.synth = { name: info.name, title: info.title, motif: info.motif, reading: info.reading, asf: s.asf, amc: s.amc };
       post({ type: 'clip', id: req.id, clip: parsed }, clipTransfers(parsed));

@@ -4,12 +4,9 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { parseAmc } from '../../src/mocap/amc';
-import { parseAsf } from '../../src/mocap/asf';
-import { clipFromAmc } from '../../src/mocap/clip';
 import { jointPositions } from '../../src/mocap/kinematics';
 import { bodyState, mirrorState } from '../../src/mocap/state';
-import { synthesize } from '../../src/mocap/synth';
+import { clipFromSynth, synthesize } from '../../src/mocap/synth';
 import { decodeNpy } from '../../src/similarity/npy';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { attr, frameAxis, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
@@ -31,9 +28,7 @@ async function figureFrame(): Promise<number> {
 
 /** The demo walking as the page builds it: the synthesiser's ASF/AMC text, parsed. */
 function demoWalking() {
-  const w = synthesize('walking');
-  const sk = parseAsf(w.asf, 'walking.asf');
-  return clipFromAmc(sk, parseAmc(w.amc, sk, 'walking.amc'), 'walking', w.fps);
+  return clipFromSynth(synthesize('walking'));
 }
 
 /**

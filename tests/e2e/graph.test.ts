@@ -7,10 +7,7 @@
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import type { Page } from 'playwright-core';
-import { synthesize } from '../../src/mocap/synth';
-import { parseAsf } from '../../src/mocap/asf';
-import { parseAmc } from '../../src/mocap/amc';
-import { clipFromAmc } from '../../src/mocap/clip';
+import { clipFromSynth, synthesize } from '../../src/mocap/synth';
 import { bodyState, mirrorState } from '../../src/mocap/state';
 import { stateDistance } from '../../src/similarity/reference';
 import { distanceToAngle } from '../../src/graph/thresholds';
@@ -61,9 +58,7 @@ const figureFrame = async (page: Page) => Number(await page.getAttribute('[data-
 
 /** Largest angle (degrees) between a pose of the demo walking and its mirror image. */
 function largestAsymmetry(name: string): number {
-  const synth = synthesize(name);
-  const sk = parseAsf(synth.asf, `${name}.asf`);
-  const state = bodyState(clipFromAmc(sk, parseAmc(synth.amc, sk, `${name}.amc`), name, synth.fps));
+  const state = bodyState(clipFromSynth(synthesize(name)));
   const mirror = mirrorState(state.psi, state.twin);
   const S = state.weights.length * 4;
   let worst = 0;

@@ -16,7 +16,7 @@ import { parseAsf } from '../../src/mocap/asf';
 import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState, mirrorState, type BodyState } from '../../src/mocap/state';
-import { synthesize } from '../../src/mocap/synth';
+import { clipFromSynth, synthesize } from '../../src/mocap/synth';
 import { mirrorClip } from '../../src/mocap/transform';
 import type { Clip } from '../../src/mocap/types';
 import { crossRequest, crossState } from '../../src/similarity/cross';
@@ -213,9 +213,7 @@ describeData('cross-recording D and D* on real and synthesised motion', () => {
 
   it('the warping path between one synthesised walk sampled at 120 and at 180 fps recovers the 1.5× stretch', async () => {
     const load = (fps: number) => {
-      const syn = synthesize('walking', { fps, duration: 3, seed: 5 });
-      const sk = parseAsf(syn.asf, 'walk.asf');
-      return bodyState(clipFromAmc(sk, parseAmc(syn.amc, sk, 'walk.amc'), 'walk.amc', fps));
+      return bodyState(clipFromSynth(synthesize('walking', { fps, duration: 3, seed: 5 })));
     };
     const a = load(120);
     const b = load(180);

@@ -15,7 +15,7 @@ import { createSimilarityPoolNode, distanceMatrices, loadSimilarityKernelNode } 
 import type { SimilarityPool } from '../../src/similarity/pool';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { tileShape, type TileRequest } from '../../src/similarity/tile';
-import { dataPath, describeData, listData, readData } from '../dataDir';
+import { describeData, listData, readData } from '../dataDir';
 
 const TOL = 1e-6;
 /** The thesis's 15 joints: 7 axial, then lfemur ltibia lhumerus lradius, rfemur … */

@@ -7,7 +7,7 @@ import { bodyState } from '../../src/mocap/state';
 import { jointPositions } from '../../src/mocap/kinematics';
 import { scanNumbers } from '../../src/mocap/numbers';
 import { THESIS_JOINTS } from '../../src/mocap/names';
-import { dataPath, describeData, listData, readData } from '../dataDir';
+import { describeData, listData, readData } from '../dataDir';
 
 describe('number scanner', () => {
   it('reads the shapes CMU files use, exactly as Number() does', () => {

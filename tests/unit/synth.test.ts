@@ -4,10 +4,9 @@
  * show the motif each motion claims (thesis §3.4, MATH.md §4–5) and honour its parameters.
  */
 import { describe, expect, it } from 'vitest';
-import { SYNTH_MOTIONS, eulerXYZ, synthesize, type SynthParams, type SynthResult } from '../../src/mocap/synth';
+import { SYNTH_MOTIONS, clipFromSynth, eulerXYZ, synthesize, type SynthParams, type SynthResult } from '../../src/mocap/synth';
 import { parseAsf } from '../../src/mocap/asf';
 import { parseAmc } from '../../src/mocap/amc';
-import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState, mirrorState } from '../../src/mocap/state';
 import { jointPositions } from '../../src/mocap/kinematics';
 import { CMU_BONES } from '../../src/mocap/names';
@@ -20,10 +19,6 @@ const DEG = Math.PI / 180;
 /** 1 − cos(θ_s/2) with θ_s = 12° (MATH.md §4). */
 const SYMMETRIC = symmetricThreshold(12);
 
-function clipOf(r: { asf: string; amc: string; fps: number; name: string }): Clip {
-  const sk = parseAsf(r.asf, 'synth.asf');
-  return clipFromAmc(sk, parseAmc(r.amc, sk, `${r.name}.amc`), r.name, r.fps);
-}
 
 interface Analysis {
   clip: Clip;
@@ -55,7 +50,7 @@ function run(name: string, params: SynthParams = {}): { r: SynthResult; a: Analy
   let hit = cache.get(key);
   if (!hit) {
     const r = synthesize(name, params);
-    hit = { r, a: analyseClip(clipOf(r)) };
+    hit = { r, a: analyseClip(clipFromSynth(r)) };
     cache.set(key, hit);
   }
   return hit;
@@ -152,7 +147,7 @@ describe('synthetic skeleton (ASF text)', () => {
   });
 
   it('stands like an adult: head about 1.7 m up, feet on the floor', () => {
-    const clip = clipOf(r);
+    const clip = clipFromSynth(r);
     const p = jointPositions(clip, 0);
     const y = (n: string) => p[clip.joints.findIndex((j) => j.name === n) * 3 + 1]!;
     const x = (n: string) => p[clip.joints.findIndex((j) => j.name === n) * 3]!;
@@ -379,8 +374,8 @@ describe('parameters', () => {
     expect(r30.nFrames).toBe(60);
     expect(r60.nFrames).toBe(120);
     expect(synthesize('still', { fps: 25, duration: 1.3 }).nFrames).toBe(Math.round(1.3 * 25));
-    const s30 = bodyState(clipOf(r30));
-    const s60 = bodyState(clipOf(r60));
+    const s30 = bodyState(clipFromSynth(r30));
+    const s60 = bodyState(clipFromSynth(r60));
     expect(s30.fps).toBe(30);
     const S = s30.joints.length * 4;
     for (let k = 0; k < 60; k += 7) {
@@ -408,7 +403,7 @@ describe('parameters', () => {
     const full = run('butterfly', { fps: 30, duration: 2 }).a;
     const half = run('butterfly', { fps: 30, duration: 2, amplitude: 0.5 }).a;
     expect(medianAll(half, half.D)).toBeLessThan(medianAll(full, full.D) / 2);
-    const none = analyseClip(clipOf(synthesize('walking', { fps: 30, duration: 1, amplitude: 0, noise: 0 })));
+    const none = analyseClip(clipFromSynth(synthesize('walking', { fps: 30, duration: 1, amplitude: 0, noise: 0 })));
     for (let i = 0; i < none.N; i += 5) for (let j = 0; j < none.N; j += 3) expect(none.D(i, j)).toBeLessThan(1e-12);
   });
 
@@ -487,7 +482,7 @@ function moveAmc(amc: string, yaw: number, dx: number, dz: number): string {
 
 describe('identities of MATH.md §4 on synthetic motion', () => {
   const base = synthesize('limping', { fps: 30, duration: 2, seed: 11 });
-  const a = analyseClip(clipOf(base));
+  const a = analyseClip(clipFromSynth(base));
 
   it('D_aa = 0, D_ab = D_ba, D*_ab = D*_ba', () => {
     for (let i = 0; i < a.N; i++) {
@@ -500,14 +495,14 @@ describe('identities of MATH.md §4 on synthetic motion', () => {
   });
 
   it('D*_aa = 0 exactly for symmetric poses and only for them', () => {
-    const sym = analyseClip(clipOf(synthesize('jumping-jacks', { fps: 30, duration: 1, noise: 0 })));
+    const sym = analyseClip(clipFromSynth(synthesize('jumping-jacks', { fps: 30, duration: 1, noise: 0 })));
     for (const d of diagonal(sym, sym.Ds)) expect(d).toBeLessThan(1e-12);
-    const walk = analyseClip(clipOf(synthesize('walking', { fps: 30, duration: 1, noise: 0 })));
+    const walk = analyseClip(clipFromSynth(synthesize('walking', { fps: 30, duration: 1, noise: 0 })));
     for (const d of diagonal(walk, walk.Ds)) expect(d).toBeGreaterThan(1e-3);
   });
 
   it('mirroring the whole clip (through the AMC text) gives WΨ and leaves Z and Z* unchanged', () => {
-    const m = analyseClip(clipOf({ ...base, amc: mirrorAmc(base.amc, base.asf) }));
+    const m = analyseClip(clipFromSynth({ ...base, amc: mirrorAmc(base.amc, base.asf) }));
     const state = bodyState(a.clip);
     const W = mirrorState(state.psi, state.twin);
     const S = state.joints.length * 4;
@@ -523,7 +518,7 @@ describe('identities of MATH.md §4 on synthetic motion', () => {
   });
 
   it('turning the clip about the vertical and moving it on the floor changes nothing', () => {
-    const moved = analyseClip(clipOf({ ...base, amc: moveAmc(base.amc, 2.1, 40, -75) }));
+    const moved = analyseClip(clipFromSynth({ ...base, amc: moveAmc(base.amc, 2.1, 40, -75) }));
     expect(Math.abs(moved.rootXZ[0]! - a.rootXZ[0]!)).toBeGreaterThan(0.5);
     for (let i = 0; i < a.N; i += 2) {
       for (let j = 0; j < a.N; j += 3) {

@@ -9,7 +9,7 @@ import { parseBvh } from '../../src/mocap/bvh';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../../src/mocap/state';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { angleOfDistance, AUTO_THETA_PAIRS, autoSensitivity, medianUpper } from '../../src/similarity/sensitivity';
-import { dataPath, describeData, listData, readData } from '../dataDir';
+import { describeData, listData, readData } from '../dataDir';
 
 interface Vectors {
   source: string;

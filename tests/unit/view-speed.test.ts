@@ -1,15 +1,10 @@
 import { describe, expect, it } from 'vitest';
 import { prepareClip, speedTrack } from '../../src/app/prepare';
-import { synthesize } from '../../src/mocap/synth';
-import { parseAsf } from '../../src/mocap/asf';
-import { parseAmc } from '../../src/mocap/amc';
-import { clipFromAmc } from '../../src/mocap/clip';
+import { clipFromSynth, synthesize } from '../../src/mocap/synth';
 import { distanceTileReference } from '../../src/similarity/reference';
 
 function synthClip(name: string) {
-  const s = synthesize(name, { duration: 2 });
-  const sk = parseAsf(s.asf, `${name}.asf`);
-  return clipFromAmc(sk, parseAmc(s.amc, sk, `${name}.amc`), name, s.fps);
+  return clipFromSynth(synthesize(name, { duration: 2 }));
 }
 
 describe('what the page derives from a clip', () => {

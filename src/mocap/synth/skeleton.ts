@@ -5,9 +5,10 @@
  *
  * The right side is generated as the exact mirror (x → −x) of the left, with mirrored bone
  * axes (a, −b, −c); that makes "mirror the AMC values" (swap l/r, negate ry and rz) the exact
- * body reflection W of MATH.md §3, which the tests and the anti-phase motions rely on.
+ * body reflection W of docs/conventions.md §3, which the tests and the anti-phase motions rely on.
  */
-import type { Vec3 } from './quat';
+import type { Vec3 } from '../quat';
+import { DEG } from '../../lib/constants';
 
 /** CMU `:units length 0.45`: one ASF unit is 1/0.45 inch. */
 export const SYNTH_LENGTH_SCALE = 0.45;
@@ -27,7 +28,6 @@ export interface SynthBone {
 }
 
 const XYZ: DofName[] = ['rx', 'ry', 'rz'];
-const DEG = Math.PI / 180;
 
 function seg(dir: Vec3, length: number): Vec3 {
   const n = Math.hypot(dir[0], dir[1], dir[2]);
@@ -112,7 +112,16 @@ export const FOOT = (() => {
   };
 })();
 
-const fmtNum = (x: number) => {
+const FEMUR_L = synthBone('lfemur');
+const TIBIA_L = synthBone('ltibia');
+/** Thigh and shank lengths (metres): the two bones of the leg IK. */
+export const THIGH = Math.hypot(...FEMUR_L.segment);
+export const SHANK = Math.hypot(...TIBIA_L.segment);
+/** Root height (metres) standing with straight legs and flat feet. */
+export const STAND_HEIGHT = FOOT.ankleHeight - synthBone('lhipjoint').segment[1] - FEMUR_L.segment[1] - TIBIA_L.segment[1];
+
+/** A number as the synthesiser writes it in ASF and AMC text: 6 significant digits, never "-0". */
+export const textNumber = (x: number): string => {
   const r = Number(x.toPrecision(6));
   return Object.is(r, -0) ? '0' : String(r);
 };
@@ -142,9 +151,9 @@ export function synthSkeletonAsf(): string {
     out.push('  begin');
     out.push(`     id ${i + 1}`);
     out.push(`     name ${b.name}`);
-    out.push(`     direction ${dir.map(fmtNum).join(' ')}`);
-    out.push(`     length ${fmtNum(length * UNITS_PER_METRE)}`);
-    out.push(`     axis ${b.axis.map(fmtNum).join(' ')}  XYZ`);
+    out.push(`     direction ${dir.map(textNumber).join(' ')}`);
+    out.push(`     length ${textNumber(length * UNITS_PER_METRE)}`);
+    out.push(`     axis ${b.axis.map(textNumber).join(' ')}  XYZ`);
     if (b.dof.length > 0) {
       out.push(`    dof ${b.dof.join(' ')}`);
       // Wide limits: the synthesiser writes Euler angles in (−180°, 180°].
