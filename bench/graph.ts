@@ -13,6 +13,7 @@ import { existsSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { analyzeMotion } from '../src/graph/index';
+import { analysisInput } from '../src/graph/input';
 import { selectFrames } from '../src/mocap/state';
 import { fullMatrices, loadSynth, loadTrialState } from './graphData';
 
@@ -43,12 +44,13 @@ function cases(): Case[] {
 
 let worst = 0;
 for (const c of cases()) {
-  analyzeMotion({ D: c.D, Dstar: c.Dstar, n: c.n, fps: c.fps });
+  const input = analysisInput(c, { frameOffset: 1, frameStep: 1 });
+  analyzeMotion(input);
   const times: number[] = [];
   let summary = '';
   for (let r = 0; r < 3; r++) {
     const t0 = performance.now();
-    const a = analyzeMotion({ D: c.D, Dstar: c.Dstar, n: c.n, fps: c.fps });
+    const a = analyzeMotion(input);
     times.push(performance.now() - t0);
     summary = `${a.classification.labels.join('+') || '(none)'}, ${a.graph.nodes.length} states, ${a.graph.edges.length} paths, ${a.motifs.length} motifs`;
   }

@@ -13,6 +13,8 @@ import { bodyState, mirrorState, selectFrames, type BodyState } from '../src/moc
 import { distanceTileReference } from '../src/similarity/reference';
 import { distanceMatrices } from '../src/similarity/kernelNode';
 import { clipFromSynth, synthesize, type SynthParams, type SynthResult } from '../src/mocap/synth';
+import { analysisInput } from '../src/graph/input';
+import type { MotionInput } from '../src/graph/index';
 
 export interface TrialMatrices {
   state: BodyState;
@@ -104,4 +106,9 @@ export function loadSynth(name: string, params: SynthParams = {}, step = 1): Tri
   if (step > 1) state = selectFrames(state, 0, state.nFrames, step);
   const { D, Dstar } = fullMatrices(state);
   return { state, D, Dstar, n: state.nFrames, fps: state.fps, frameOffset: 1, step, synth };
+}
+
+/** The analysis input (src/graph/input.ts) of loaded matrices: row r is file frame frameOffset + r · step. */
+export function matricesInput(m: TrialMatrices): MotionInput {
+  return analysisInput(m, { frameOffset: m.frameOffset, frameStep: m.step });
 }

@@ -9,7 +9,7 @@ import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { analyzeMotion, type MotionAnalysis } from '../src/graph/index';
 import { SYNTH_MOTION_NAMES } from '../src/mocap/synth';
-import { REAL_TRIALS, loadSynth, loadTrial } from './graphData';
+import { REAL_TRIALS, loadSynth, loadTrial, matricesInput } from './graphData';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
@@ -57,14 +57,14 @@ const desc = descriptions();
 for (const trial of REAL_TRIALS) {
   if (!existsSync(join(DATA, 'cmu', 'amc', `${trial}.amc`))) continue;
   const m = loadTrial(DATA, trial);
-  const a = analyzeMotion({ D: m.D, Dstar: m.Dstar, n: m.n, fps: m.fps });
+  const a = analyzeMotion(matricesInput(m));
   const c = a.classification;
   rows.push(`| ${trial} | ${desc.get(trial) ?? '(unverified id)'} | ${m.n} | ${c.labels.join(', ') || '—'} | ${c.period_s ?? '—'} | ${c.symmetricFraction.toFixed(2)} | ${coverage(a, m.n)} | ${graphSummary(a)} |`);
 }
 if (argv.includes('--gallery')) {
   for (const name of SYNTH_MOTION_NAMES) {
     const m = loadSynth(name);
-    const a = analyzeMotion({ D: m.D, Dstar: m.Dstar, n: m.n, fps: m.fps });
+    const a = analyzeMotion(matricesInput(m));
     const c = a.classification;
     rows.push(`| synth: ${name} | ${m.synth.meta.motif} | ${m.n} | ${c.labels.join(', ') || '—'} | ${c.period_s ?? '—'} | ${c.symmetricFraction.toFixed(2)} | ${coverage(a, m.n)} | ${graphSummary(a)} |`);
   }

@@ -13,7 +13,7 @@ import { existsSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { readMotion } from '../src/graph/index';
 import { SYNTH_MOTION_NAMES } from '../src/mocap/synth';
-import { loadSynth, loadTrial, type TrialMatrices } from './graphData';
+import { loadSynth, loadTrial, matricesInput, type TrialMatrices } from './graphData';
 import { judgeGallery, judgeSegment, loadReadings, readSegmentAlone, readTrial } from './readingsCheck';
 
 const argv = process.argv.slice(2);
@@ -64,7 +64,7 @@ out.push('|---|---|---|---|');
 let galleryOk = 0;
 for (const name of SYNTH_MOTION_NAMES) {
   const s = loadSynth(name, {}, STEP);
-  const r = readMotion({ D: s.D, Dstar: s.Dstar, n: s.n, fps: s.fps, frameStep: STEP });
+  const r = readMotion(matricesInput(s));
   const fails = judgeGallery(name, r, s.synth);
   if (fails.length === 0) galleryOk++;
   out.push(`| ${name} | ${s.synth.meta.motif} | ${r.classification.labels.join(', ') || '—'} | ${fails.length ? `✗ ${fails.join('; ')}` : '✓'} |`);

@@ -11,7 +11,8 @@ import { fileURLToPath } from 'node:url';
 import { readMotion, type MotionReading } from '../src/graph/index';
 import type { GraphEdge, Motif, MotifLabel, MotionGraph } from '../src/graph/types';
 import type { SynthMotionName, SynthResult } from '../src/mocap/synth';
-import type { TrialMatrices } from './graphData';
+import { matricesInput, type TrialMatrices } from './graphData';
+import { analysisInput } from '../src/graph/input';
 
 export interface GraphShape {
   /** At least this many symmetric states visited inside the frames. */
@@ -182,7 +183,7 @@ export function cutRows(m: TrialMatrices, a: number, b: number): { D: Float32Arr
 
 /** The reading of a whole trial loaded every `step`-th frame (AMC frames 1-based). */
 export function readTrial(m: TrialMatrices): MotionReading {
-  return readMotion({ D: m.D, Dstar: m.Dstar, n: m.n, fps: m.fps, frameOffset: m.frameOffset, frameStep: m.step });
+  return readMotion(matricesInput(m));
 }
 
 /** The reading of the frames [from, to] of a trial, analysed alone. */
@@ -190,7 +191,7 @@ export function readSegmentAlone(m: TrialMatrices, from: number, to: number): Mo
   const a = Math.max(0, Math.ceil((from - m.frameOffset) / m.step));
   const b = Math.min(m.n, Math.floor((to - m.frameOffset) / m.step) + 1);
   const c = cutRows(m, a, b);
-  return readMotion({ ...c, fps: m.fps, frameOffset: m.frameOffset + a * m.step, frameStep: m.step });
+  return readMotion(analysisInput({ ...c, fps: m.fps }, { frameOffset: m.frameOffset + a * m.step, frameStep: m.step }));
 }
 
 /**

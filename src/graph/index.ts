@@ -27,8 +27,6 @@ export interface MotionInput {
   n: number;
   /** Frame rate of the rows (after any subsampling). */
   fps: number;
-  /** Ψ (n × J × 4); not needed by the analysis, accepted for callers that have it. */
-  psi?: Float64Array;
   /** Horizontal root track (n × 2), metres: gives each path traversal its displacement. */
   rootXZ?: Float64Array;
   /** Heading per frame, radians about +y (with rootXZ). */

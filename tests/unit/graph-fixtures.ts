@@ -2,7 +2,7 @@
  * Shared helpers of the motion-graph tests: analyse a synthesised gallery motion or a real
  * trial end to end (text → parser → Ψ → D, D* → analyzeMotion).
  */
-import { loadSynth, loadTrial } from '../../bench/graphData';
+import { loadSynth, loadTrial, matricesInput } from '../../bench/graphData';
 import { readMotion, type MotionReading } from '../../src/graph/index';
 import type { GraphEdge, GraphNode, MotionGraph } from '../../src/graph/types';
 import type { SynthParams, SynthResult } from '../../src/mocap/synth';
@@ -14,13 +14,13 @@ import { DATA_DIR } from '../dataDir';
  */
 export function analyseSynth(name: string, params: SynthParams = {}, step = 2): { r: MotionReading; synth: SynthResult; n: number } {
   const m = loadSynth(name, params, step);
-  const r = readMotion({ D: m.D, Dstar: m.Dstar, n: m.n, fps: m.fps, frameStep: step });
+  const r = readMotion(matricesInput(m));
   return { r, synth: m.synth, n: m.synth.nFrames };
 }
 
 export function analyseTrial(trial: string, step: number): { r: MotionReading; fps: number; nFrames: number } {
   const m = loadTrial(DATA_DIR, trial, step);
-  const r = readMotion({ D: m.D, Dstar: m.Dstar, n: m.n, fps: m.fps, frameStep: step });
+  const r = readMotion(matricesInput(m));
   return { r, fps: m.fps * step, nFrames: m.n * step };
 }
 

@@ -1,0 +1,44 @@
+/**
+ * Tolerances and relations the graph's rules share (docs/motion-graphs.md §4.5, §6.2, §6.3),
+ * each measured on the real trials.
+ */
+import type { Matrices } from '../signals';
+import type { Visit, VisitKind } from './types';
+
+/** Precedence when two visits fall together: the richer evidence wins (§6.1). */
+export const RANK: Record<VisitKind, number> = { still: 5, turn: 4, anchor: 3, start: 2, return: 1, end: 0 };
+
+/** A state's drift is followed from its last few visits. */
+export const RECENT_VISITS = 3;
+/**
+ * A repeated turn comes back within 1.5 × the cluster tolerance (in angle; 2.25 in distance)
+ * of its last visits: on the real exercise trials the returns of one turn sit 3–11° from the
+ * last, different turns ≥ 20° apart (docs/motion-graphs.md §4.5).
+ */
+export const DRIFT = 2.25;
+/**
+ * A mirror relation (A, A*): D* within the proximity θ½ and below D (the state looks more
+ * like the other's mirror than like the other: cyan, not white), or D* within twice that
+ * (θ½·√2) and under half of D (clearly cyan though faint, as in a slow, lopsided walk).
+ */
+export function mirrorLike(dstar: number, d: number, tau: number): boolean {
+  return (dstar <= tau && dstar < d) || (dstar <= 2 * tau && dstar <= 0.5 * d);
+}
+/** A path is another's mirror when its D* distance to it is under this share of its D. */
+export const MIRROR_PATH = 0.7;
+
+/**
+ * Two poses as far from the symmetry axis (their D*_tt as angles within `tol` as an angle):
+ * a symmetric landing and the stance it settles into are different states however close.
+ */
+export function sameSide(m: Matrices, u: number, v: number, tol: number): boolean {
+  const ang = (d: number) => 2 * Math.acos(Math.min(1, Math.max(-1, 1 - d)));
+  return Math.abs(ang(m.Dstar[u * m.n + u]!) - ang(m.Dstar[v * m.n + v]!)) <= ang(tol);
+}
+
+/** Has the path left u's state between u and v (so v is a return, not the same dwell)? */
+export function departs(D: Float32Array, n: number, u: Visit, v: Visit, tol: number): boolean {
+  const row = u.t * n;
+  for (let j = u.b + 1; j < v.a; j++) if (D[row + j]! > tol) return true;
+  return false;
+}
