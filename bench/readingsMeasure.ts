@@ -8,7 +8,7 @@
 import { existsSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { traversalDistance } from '../src/graph/motionGraph';
-import { distanceToAngle } from '../src/graph/index';
+import { angleOfDistance } from '../src/similarity/sensitivity';
 import { loadTrial, type TrialMatrices } from './graphData';
 import { cutRows, loadReadings, readSegmentAlone } from './readingsCheck';
 
@@ -19,7 +19,7 @@ if (!existsSync(join(DATA, 'cmu', 'amc'))) {
   process.stderr.write(`readingsMeasure: no CMU data at ${DATA}\n`);
   process.exit(1);
 }
-const ang = (d: number) => distanceToAngle(Math.max(0, d));
+const ang = (d: number) => angleOfDistance(Math.max(0, d));
 const q = (v: number[], p: number) => {
   const s = v.slice().sort((a, b) => a - b);
   return s.length ? s[Math.min(s.length - 1, Math.floor(p * (s.length - 1)))]! : NaN;

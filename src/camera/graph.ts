@@ -5,7 +5,8 @@
  * (θ with d = 1 − cos(θ/2)); for masks they are set from overlaps instead, converted to the
  * angle that gives the same distance.
  */
-import { analyzeMotion, distanceToAngle, type GraphThresholds, type MotionAnalysis } from '../graph';
+import { analyzeMotion, type GraphThresholds, type MotionAnalysis } from '../graph';
+import { angleOfDistance } from '../similarity/sensitivity';
 import { analysisInput, distancesOfSimilarities } from '../graph/input';
 
 /** Overlap levels that play the roles of the mocap thresholds (MATH.md §4, §10) for masks. */
@@ -38,10 +39,10 @@ export function maskThresholds(levels: MaskGraphLevels = DEFAULT_MASK_LEVELS): P
     if (!(v > 0 && v < 1)) throw new RangeError(`mask graph: level ${k} must be in (0, 1), not ${v}`);
   }
   return {
-    thetaHalf: distanceToAngle(1 - levels.proximity),
-    thetaS: distanceToAngle(1 - levels.symmetric),
-    stillnessAngle: distanceToAngle(1 - levels.stillness),
-    clusterTolerance: distanceToAngle(1 - levels.cluster),
+    thetaHalf: angleOfDistance(1 - levels.proximity),
+    thetaS: angleOfDistance(1 - levels.symmetric),
+    stillnessAngle: angleOfDistance(1 - levels.stillness),
+    clusterTolerance: angleOfDistance(1 - levels.cluster),
   };
 }
 

@@ -6,7 +6,8 @@
  *
  * Pure computation (no DOM): runs in workers, Node tests and the CLI.
  */
-import { angleToDistance, resolveThresholds, type GraphThresholds } from './thresholds';
+import { resolveThresholds, type GraphThresholds } from './thresholds';
+import { distanceOfAngle } from '../similarity/sensitivity';
 import { stillnessSpans, symmetricFrames, turningPoints, type Matrices } from './signals';
 import { findRidges } from './ridges';
 import { brightness, familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
@@ -14,7 +15,7 @@ import { buildMotionGraph, type CycleAnchor } from './motionGraph';
 import { agreeWithGraph } from './agreement';
 import type { Classification, Motif, MotifLabel, MotionAnalysis, MotionGraph, Ridge } from './types';
 
-export { DEFAULT_THRESHOLDS, angleToDistance, distanceToAngle, resolveThresholds, type GraphThresholds } from './thresholds';
+export { DEFAULT_THRESHOLDS, resolveThresholds, type GraphThresholds } from './thresholds';
 export { racemise } from './motionGraph';
 export { toDot, toGraphML, motifsToCsv, toNodeLink } from './export';
 export * from './types';
@@ -106,12 +107,12 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   const step = (input.frameStep ?? 1) * stride;
   const frameOf = (i: number) => offset + i * step;
 
-  const tau = angleToDistance(th.thetaHalf);
-  const symDist = angleToDistance(th.thetaS);
-  const stillDist = angleToDistance(th.stillnessAngle);
+  const tau = distanceOfAngle(th.thetaHalf);
+  const symDist = distanceOfAngle(th.thetaS);
+  const stillDist = distanceOfAngle(th.stillnessAngle);
   // The path has "moved" once it is twice the stillness angle from where it was.
-  const leaveMin = angleToDistance(2 * th.stillnessAngle);
-  const clusterDist = angleToDistance(th.clusterTolerance);
+  const leaveMin = distanceOfAngle(2 * th.stillnessAngle);
+  const clusterDist = distanceOfAngle(th.clusterTolerance);
   const sec = (s: number) => Math.max(1, Math.round(s * fps));
   const minRidge = Math.max(3, sec(th.minRidge));
 

@@ -105,11 +105,6 @@ const ANTI_PALINDROME_SHARE = 1 / 3;
 /** The turning points a frame's kind of reversal is judged from: two turns and two passes. */
 const NEAREST_TURNS = 3;
 
-function mirroredShare(tps: TurningPoint[], a: number, b: number): number {
-  const inside = tps.filter((p) => p.t >= a && p.t <= b);
-  return inside.length ? inside.filter((p) => p.mirrored).length / inside.length : 0;
-}
-
 /** Median of the finite values; undefined when there are none (no ridge, no period). */
 function median(values: number[]): number | undefined {
   const v = values.filter(Number.isFinite);

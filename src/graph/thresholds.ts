@@ -1,7 +1,8 @@
 /**
  * Thresholds of the plot reader, all as joint angles or seconds so they transfer between
  * clips, frame rates and subsamplings (docs/motion-graphs.md §2). A joint turned by θ from
- * another has d = 1 − cos(θ/2); D is the weighted mean of d over the joints, so an angle
+ * another has d = 1 − cos(θ/2) (`distanceOfAngle` in src/similarity/sensitivity.ts, the one
+ * conversion of the project); D is the weighted mean of d over the joints, so an angle
  * threshold θ means "the joints differ by about θ".
  */
 
@@ -47,10 +48,6 @@ export const DEFAULT_THRESHOLDS: Readonly<GraphThresholds> = Object.freeze({
   clusterTolerance: 8,
   minRidge: 0.25,
 });
-
-// One conversion between angles and distances for the whole project (plot sensitivity and
-// graph thresholds alike).
-export { distanceOfAngle as angleToDistance, angleOfDistance as distanceToAngle } from '../similarity/sensitivity';
 
 /** Merges user options over the defaults and rejects nonsense with a clear message. */
 export function resolveThresholds(options?: Partial<GraphThresholds>): GraphThresholds {

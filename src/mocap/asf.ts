@@ -2,6 +2,7 @@
  * ASF (Acclaim skeleton) parser. Pure: text in, Skeleton out; errors name file and line.
  */
 import { InputError, assertText } from './errors';
+import { DEG } from '../lib/constants';
 
 export type Axis = 0 | 1 | 2;
 
@@ -193,7 +194,7 @@ export function parseAsf(text: string, file = 'skeleton.asf'): AsfSkeleton {
   if (!sawHierarchy) throw new InputError(file, 0, 'no :hierarchy section (truncated file?)');
   if (hierarchyOpen) throw new InputError(file, lines.length, 'hierarchy has no "end" (truncated file?)');
 
-  const toRad = sk.angleUnit === 'deg' ? Math.PI / 180 : 1;
+  const toRad = sk.angleUnit === 'deg' ? DEG : 1;
   for (const { bone: b, raw } of pendingAxis) b.axis = [raw[0] * toRad, raw[1] * toRad, raw[2] * toRad];
   sk.rootOrientation = [rootOrientationRaw[0] * toRad, rootOrientationRaw[1] * toRad, rootOrientationRaw[2] * toRad];
 

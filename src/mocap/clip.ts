@@ -8,6 +8,7 @@ import type { Clip, Joint } from './types';
 import { canonicalNames, findTwins } from './names';
 import { qconj, qeuler, qmul, writeQuat, type Quat } from './quat';
 import type { Axis } from './asf';
+import { DEG } from '../lib/constants';
 
 /** CMU's 120 Hz; AMC files carry no rate. */
 export const CMU_FPS = 120;
@@ -33,7 +34,7 @@ export function clipFromAmc(sk: AsfSkeleton, motion: AmcMotion, name = motion.fi
   const N = motion.nFrames;
   const rotations = new Float64Array(N * nb * 4);
   const rootPosition = new Float64Array(N * 3);
-  const toRad = motion.angleUnit === 'deg' ? Math.PI / 180 : 1;
+  const toRad = motion.angleUnit === 'deg' ? DEG : 1;
 
   // Bone frames C and C⁻¹, once.
   const C: Quat[] = [];

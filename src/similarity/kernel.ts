@@ -11,6 +11,7 @@
  *   `prepare` + `computeRows`); the pool decides where everything lives.
  */
 import { firstUpperColumn, tileShape, type TileRequest } from './tile';
+import { align64 } from '../lib/constants';
 
 export type { TileRequest } from './tile';
 
@@ -46,7 +47,6 @@ const CHUNK_PAIRS = 1 << 18;
 /** Pairs per call when results are copied out: the chunk output then stays in L2. */
 const COPY_CHUNK_PAIRS = 1 << 16;
 
-const align64 = (n: number) => Math.ceil(n / 64) * 64;
 /** `diag` for whole rows: far left of any column. */
 const ALL_COLUMNS = -(2 ** 30);
 

@@ -1,4 +1,5 @@
 import type { TileRequest } from './tile';
+import { DEG } from '../lib/constants';
 
 /**
  * Sensitivity β as a joint angle a person understands (docs/conventions.md, "Distances and
@@ -6,8 +7,6 @@ import type { TileRequest } from './tile';
  * joint-angle difference at which Z = ½. A joint rotated by θ from another has
  * d = 1 − cos(θ/2), so β = ln 2 / (1 − cos(θ½ / 2)).
  */
-
-const DEG = Math.PI / 180;
 
 /** Per-joint distance d for a rotation difference of `deg` degrees. */
 export function distanceOfAngle(deg: number): number {

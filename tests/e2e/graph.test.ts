@@ -10,12 +10,12 @@ import type { Page } from 'playwright-core';
 import { clipFromSynth, synthesize } from '../../src/mocap/synth';
 import { bodyState, mirrorState } from '../../src/mocap/state';
 import { stateDistance } from '../../src/similarity/reference';
-import { distanceToAngle } from '../../src/graph/thresholds';
+import { angleOfDistance } from '../../src/similarity/sensitivity';
+import { OVERLINE } from '../../src/lib/constants';
 import { dataPath, describeData } from '../dataDir';
 import { frameAxis, openBrowser, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 
 const site = inject('site');
-const OVERLINE = '\u0305';
 
 /** Waits until the graph panel shows the analysis of `clip`; returns the status line. */
 async function waitGraph(page: Page, clip: string, timeout = 60_000): Promise<string> {
@@ -66,7 +66,7 @@ function largestAsymmetry(name: string): number {
     const d = stateDistance(state.psi.subarray(f * S, f * S + S), mirror.subarray(f * S, f * S + S), state.weights);
     worst = Math.max(worst, d);
   }
-  return distanceToAngle(worst);
+  return angleOfDistance(worst);
 }
 
 /** Types a threshold and commits it with Enter, as from the keyboard. */

@@ -6,9 +6,10 @@ import { describe, expect, it } from 'vitest';
 import { loadSynth } from '../../bench/graphData';
 import { notationRuns } from '../../src/views/graphView';
 import {
-  DEFAULT_THRESHOLDS, analyzeMotion, angleToDistance, distanceToAngle, motifsToCsv, racemise,
+  DEFAULT_THRESHOLDS, analyzeMotion, motifsToCsv, racemise,
   resolveThresholds, toDot, toGraphML, toNodeLink, MOTIF_LABELS,
 } from '../../src/graph/index';
+import { angleOfDistance, distanceOfAngle } from '../../src/similarity/sensitivity';
 
 const synth = (name: string, params = {}) => loadSynth(name, params, 2);
 
@@ -34,8 +35,8 @@ describe('analyzeMotion input and thresholds', () => {
       expect(DEFAULT_THRESHOLDS[k]).toBeGreaterThan(0);
       expect(DEFAULT_THRESHOLDS[k]).toBeLessThan(90);
     }
-    expect(distanceToAngle(angleToDistance(13))).toBeCloseTo(13, 9);
-    expect(angleToDistance(DEFAULT_THRESHOLDS.thetaS)).toBeCloseTo(1 - Math.cos((DEFAULT_THRESHOLDS.thetaS * Math.PI) / 360), 12);
+    expect(angleOfDistance(distanceOfAngle(13))).toBeCloseTo(13, 9);
+    expect(distanceOfAngle(DEFAULT_THRESHOLDS.thetaS)).toBeCloseTo(1 - Math.cos((DEFAULT_THRESHOLDS.thetaS * Math.PI) / 360), 12);
     expect(() => resolveThresholds({ thetaS: -1 })).toThrow(/thetaS/);
     expect(() => resolveThresholds({ minStillness: Number.NaN })).toThrow(/minStillness/);
     expect(resolveThresholds({ thetaHalf: 20 }).thetaHalf).toBe(20);

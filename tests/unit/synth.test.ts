@@ -14,8 +14,8 @@ import { qaxis, qeuler, qmul, readQuat, writeQuat } from '../../src/mocap/quat';
 import type { Clip } from '../../src/mocap/types';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { symmetricThreshold } from '../../src/similarity/sensitivity';
+import { DEG } from '../../src/lib/constants';
 
-const DEG = Math.PI / 180;
 /** 1 − cos(θ_s/2) with θ_s = 12° (MATH.md §4). */
 const SYMMETRIC = symmetricThreshold(12);
 

@@ -3,6 +3,7 @@
  * each measured on the real trials.
  */
 import type { Matrices } from '../signals';
+import { angleOfDistance } from '../../similarity/sensitivity';
 import type { Visit, VisitKind } from './types';
 
 /** Precedence when two visits fall together: the richer evidence wins (§6.1). */
@@ -32,8 +33,7 @@ export const MIRROR_PATH = 0.7;
  * a symmetric landing and the stance it settles into are different states however close.
  */
 export function sameSide(m: Matrices, u: number, v: number, tol: number): boolean {
-  const ang = (d: number) => 2 * Math.acos(Math.min(1, Math.max(-1, 1 - d)));
-  return Math.abs(ang(m.Dstar[u * m.n + u]!) - ang(m.Dstar[v * m.n + v]!)) <= ang(tol);
+  return Math.abs(angleOfDistance(m.Dstar[u * m.n + u]!) - angleOfDistance(m.Dstar[v * m.n + v]!)) <= angleOfDistance(tol);
 }
 
 /** Has the path left u's state between u and v (so v is a return, not the same dwell)? */
