@@ -1,7 +1,7 @@
 /**
  * Node-side helpers for the motion-graph bench, the docs table and the real-data tests: read a
  * CMU trial, compute Ψ, and the full D and D* matrices. D/D* come from the plain-TS reference
- * (MATH.md §4) so these helpers depend on nothing but the parsers; the kernels are faster but
+ * (docs/conventions.md §4.1) so these helpers depend on nothing but the parsers; the kernels are faster but
  * give the same numbers.
  */
 import { readFileSync } from 'node:fs';

@@ -1,6 +1,6 @@
 /**
  * BVH parser → Clip. Channel order as listed is the product order, R = R_first·R_second·R_third;
- * offsets define a rest pose whose local frames are aligned with the world, so L = R (docs/conventions.md, "Frames and rotations").
+ * offsets define a rest pose whose local frames are aligned with the world, so L = R (docs/conventions.md §1.3).
  */
 import { InputError, assertText } from './errors';
 import { scanNumbers, tokenAt, type ScanResult } from './numbers';

@@ -1,6 +1,6 @@
 /**
  * ASF + AMC → Clip: per-frame rotations of each bone relative to its parent in the
- * world-aligned rest frame, L = C · M · C⁻¹ (docs/conventions.md, "Frames and rotations").
+ * world-aligned rest frame, L = C · M · C⁻¹ (docs/conventions.md §1.2).
  */
 import type { AsfSkeleton } from './asf';
 import type { AmcMotion } from './amc';

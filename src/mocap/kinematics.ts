@@ -1,5 +1,5 @@
 /**
- * Forward kinematics (MATH.md §1): joint positions per frame for the stick figure.
+ * Forward kinematics (docs/conventions.md §1.4): joint positions per frame for the stick figure.
  * ASF: p_end(bone) = p_end(parent) + G_bone · segment. BVH: p(joint) = p(parent) + G_parent · offset.
  */
 import type { Clip } from './types';

@@ -1,6 +1,6 @@
 /**
  * Joint names: the thesis's 15-link model, BVH releases mapped onto it, and left/right twins
- * found by name (docs/conventions.md, "The body state Ψ" and "The mirror W").
+ * found by name (docs/conventions.md §2, §3).
  */
 import type { Side } from './types';
 

@@ -1,5 +1,5 @@
 /**
- * Quaternion helpers on plain tuples and flat Float64Arrays. Convention (MATH.md):
+ * Quaternion helpers on plain tuples and flat Float64Arrays. Convention (docs/conventions.md §1.1):
  * q = (w, x, y, z), Hamilton product, v' = q v q⁻¹.
  */
 export type Quat = [number, number, number, number];
@@ -35,7 +35,7 @@ export function qaxis(axis: 0 | 1 | 2, angle: number): Quat {
 
 /**
  * Euler angles about fixed axes, applied in the listed order: for axes [A, B, C] the
- * rotation is R_C · R_B · R_A (MATH.md §1, "rotate about A first").
+ * rotation is R_C · R_B · R_A (docs/conventions.md §1.1, "rotate about A first").
  */
 export function qeuler(axes: ReadonlyArray<0 | 1 | 2>, anglesRad: ArrayLike<number>): Quat {
   let q: Quat = [1, 0, 0, 0];

@@ -1,5 +1,5 @@
 /**
- * The body state Ψ (MATH.md §2): the chosen joints' quaternions with the extrinsic part
+ * The body state Ψ (docs/conventions.md §2): the chosen joints' quaternions with the extrinsic part
  * (heading and horizontal position) removed, and its mirror W Ψ (§3).
  */
 import type { Clip, Side } from './types';
@@ -113,7 +113,7 @@ function wrapPi(a: number): number {
 }
 
 /**
- * The body reflection W (MATH.md §3): mirrors every quaternion, (w, x, y, z) → (w, x, −y, −z),
+ * The body reflection W (docs/conventions.md §3): mirrors every quaternion, (w, x, y, z) → (w, x, −y, −z),
  * and swaps each left joint with its right twin. W W = identity.
  */
 export function mirrorState(psi: ArrayLike<number>, twin: Int32Array, out?: Float64Array | Float32Array): Float64Array | Float32Array {

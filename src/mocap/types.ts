@@ -29,7 +29,7 @@ export interface Joint {
 /**
  * A motion clip reduced to what the analysis needs: per frame and joint the rotation of the
  * joint relative to its parent expressed in the world-aligned rest frame (`L = C·M·C⁻¹` for
- * ASF/AMC, `L = R` for BVH; MATH.md §1), plus the root position.
+ * ASF/AMC, `L = R` for BVH; docs/conventions.md §1.2–1.3), plus the root position.
  */
 export interface Clip {
   name: string;

@@ -1,5 +1,5 @@
 /**
- * Plain-TypeScript reference of the distance D and mirror distance D* (docs/conventions.md §4) over a
+ * Plain-TypeScript reference of the distance D and mirror distance D* (docs/conventions.md §4.1) over a
  * rectangle of frame pairs. The WebAssembly kernel must agree with it to 1e-6.
  *
  *   d(qa, qb) = 1 − |qa · qb|,   D_ab = Σ_i w_i d(q_ai, q_bi)   (weights sum to 1)

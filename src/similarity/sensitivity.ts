@@ -2,9 +2,8 @@ import type { TileRequest } from './tile';
 import { DEG } from '../lib/constants';
 
 /**
- * Sensitivity β as a joint angle a person understands (docs/conventions.md, "Distances and
- * similarities"): θ½ is the typical
- * joint-angle difference at which Z = ½. A joint rotated by θ from another has
+ * Sensitivity β as a joint angle a person understands (docs/conventions.md §4.2):
+ * θ½ is the typical joint-angle difference at which Z = ½. A joint rotated by θ from another has
  * d = 1 − cos(θ/2), so β = ln 2 / (1 − cos(θ½ / 2)).
  */
 

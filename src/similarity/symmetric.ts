@@ -1,6 +1,6 @@
 /**
  * D and D* are symmetric (D_ab = D_ba; D*_ab = D*_ba because W is an isometric involution,
- * docs/conventions.md "Distances and similarities"), so only the upper triangle is computed
+ * docs/conventions.md §4.1), so only the upper triangle is computed
  * and the lower one is copied from it.
  */
 

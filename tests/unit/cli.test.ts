@@ -55,7 +55,7 @@ function readPng(bytes: Buffer): { width: number; height: number; rgba: Uint8Arr
 
 /**
  * Pixels of the rotated triangle whose centre lies well inside one cell, with that cell's pair,
- * from the geometry of docs/conventions.md (cell (i, j) centred at x = (i + j)/2, height
+ * from the geometry of docs/conventions.md §5 (cell (i, j) centred at x = (i + j)/2, height
  * (j − i)/2, in frames; the picture is n frames wide and n/2 high).
  */
 function cellPixels(width: number, height: number, n: number, count: number): { px: number; py: number; i: number; j: number }[] {

@@ -1,5 +1,5 @@
 /**
- * The identities of MATH.md §4 on real CMU trials.
+ * The identities of docs/conventions.md §4.1 on real CMU trials.
  */
 import { expect, it } from 'vitest';
 import { parseAsf } from '../../src/mocap/asf';
@@ -31,7 +31,7 @@ function maxDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
   return m;
 }
 
-describeData('MATH.md §4 identities on real trials', () => {
+describeData('identities of D and D* on real trials (docs/conventions.md §4.1)', () => {
   const trials: Array<[string, string]> = [['07.asf', '07_03.amc'], ['135.asf', '135_04.amc'], ['01.asf', '01_01.amc']];
   it.each(trials)('%s + %s: D_aa = 0, D and D* symmetric', (asf, amc) => {
     const full = bodyState(loadClip(asf, amc));

@@ -1,5 +1,5 @@
 /**
- * Automatic θ½ (docs/conventions.md, "Distances and similarities"): the grid of frames it is
+ * Automatic θ½ (docs/conventions.md §4.2): the grid of frames it is
  * read on, and the clamp. Its median against the exact one is in vectors.test.ts (reference
  * vectors) and cli.test.ts (a 4653-frame clip, all 10.8 million pairs).
  */

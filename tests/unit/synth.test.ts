@@ -1,7 +1,7 @@
 /**
  * The motion synthesiser, read back through the project's real parser path
  * (parseAsf → parseAmc → clipFromAmc → bodyState → mirrorState → distanceTileReference), must
- * show the motif each motion claims (thesis §3.4, MATH.md §4–5) and honour its parameters.
+ * show the motif each motion claims (thesis §3.4, docs/conventions.md §4–5) and honour its parameters.
  */
 import { describe, expect, it } from 'vitest';
 import { SYNTH_MOTIONS, clipFromSynth, eulerXYZ, synthesize, type SynthParams, type SynthResult } from '../../src/mocap/synth';
@@ -16,7 +16,7 @@ import { distanceTileReference } from '../../src/similarity/reference';
 import { symmetricThreshold } from '../../src/similarity/sensitivity';
 import { DEG } from '../../src/lib/constants';
 
-/** 1 − cos(θ_s/2) with θ_s = 12° (MATH.md §4). */
+/** 1 − cos(θ_s/2) with θ_s = 12° (docs/conventions.md §4.3). */
 const SYMMETRIC = symmetricThreshold(12);
 
 
@@ -157,7 +157,7 @@ describe('synthetic skeleton (ASF text)', () => {
       expect(y(n)).toBeGreaterThan(0);
       expect(y(n)).toBeLessThan(0.04);
     }
-    // Left is +x (MATH.md: x is the subject's left-right axis, CMU's left is +x).
+    // Left is +x (docs/conventions.md §1.1: x is the subject's left-right axis, CMU's left is +x).
     expect(x('lhumerus')).toBeGreaterThan(0.1);
     expect(x('rhumerus')).toBeLessThan(-0.1);
     expect(y('lradius')).toBeLessThan(y('lhumerus'));
@@ -480,7 +480,7 @@ function moveAmc(amc: string, yaw: number, dx: number, dz: number): string {
   }).join('\n');
 }
 
-describe('identities of MATH.md §4 on synthetic motion', () => {
+describe('identities of D and D* on synthetic motion (docs/conventions.md §4.1)', () => {
   const base = synthesize('limping', { fps: 30, duration: 2, seed: 11 });
   const a = analyseClip(clipFromSynth(base));
 
