@@ -44,7 +44,7 @@ export function agreeWithGraph(
     const d = -Math.log2(Math.max(1e-6, e.score)) * tau;
     for (const sp of e.spans) {
       for (let i = Math.max(0, rowOf(sp.from)); i <= Math.min(n - 1, rowOf(sp.to)); i++) {
-        const l = label[i];
+        const l = label[i] ?? null;
         if (l === null || l.endsWith('cycle')) { label[i] = reading; evidence[i] = d; changed = true; }
       }
     }
@@ -54,7 +54,7 @@ export function agreeWithGraph(
   const out: Span[] = [];
   let i = 0;
   while (i < n) {
-    const l = label[i];
+    const l = label[i] ?? null;
     if (l === null) { i++; continue; }
     let b = i;
     while (b + 1 < n && label[b + 1] === l) b++;

@@ -48,7 +48,7 @@ function guessMetresPerUnit(joints: BvhJoint[]): number {
   let minY = Infinity;
   let maxY = -Infinity;
   joints.forEach((j, i) => {
-    const p = j.parent < 0 ? [0, 0, 0] : pos[j.parent]!;
+    const p: [number, number, number] = j.parent < 0 ? [0, 0, 0] : pos[j.parent]!;
     const q: [number, number, number] = i === 0 ? [0, 0, 0] : [p[0] + j.offset[0], p[1] + j.offset[1], p[2] + j.offset[2]];
     pos.push(q);
     minY = Math.min(minY, q[1]);

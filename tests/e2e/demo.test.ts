@@ -309,7 +309,10 @@ describe('the demo (synthetic motions)', () => {
     });
     await s.page.click('[data-testid="export-npy"]');
     await got;
-    const [dFile, sFile] = await Promise.all(downloads);
+    // The two downloads may arrive in either order.
+    const files = await Promise.all(downloads);
+    const dFile = files.find((d) => !d.suggestedFilename().includes('_Dstar_'));
+    const sFile = files.find((d) => d.suggestedFilename().includes('_Dstar_'));
     expect(dFile!.suggestedFilename()).toMatch(/^walking_D_i0-\d+_j0-\d+/);
     expect(sFile!.suggestedFilename()).toMatch(/^walking_Dstar_/);
     const D = decodeNpy(new Uint8Array(readFileSync(await dFile!.path())));

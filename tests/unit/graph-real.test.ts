@@ -23,7 +23,7 @@ function hipPeriod(trial: string): number {
     a[f] = 2 * Math.acos(Math.min(1, s.psi[o]!)) * Math.sign(s.psi[o + 1]!);
   }
   const mean = a.reduce((x, y) => x + y, 0) / a.length;
-  for (let f = 0; f < a.length; f++) a[f] -= mean;
+  for (let f = 0; f < a.length; f++) a[f] = a[f]! - mean;
   let best = -Infinity;
   let lag = 0;
   for (let L = Math.round(0.6 * s.fps); L <= Math.min(2 * s.fps, a.length / 2); L++) {
