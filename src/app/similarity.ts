@@ -15,7 +15,7 @@ import { SimilarityPool, type TileResult } from '../similarity/pool';
 import { distanceTileReference } from '../similarity/reference';
 import { mirrorState } from '../mocap/state';
 import { tileShape, type TileRequest } from '../similarity/tile';
-import type { TriangleSource } from '../views/triangle';
+import type { TriangleSource } from '../similarity/source';
 import type { LoadedClip } from './clipData';
 
 export type { TileResult } from '../similarity/pool';

@@ -10,7 +10,7 @@ import { parseArgs, USAGE, UsageError, type AnalyzeArgs } from './args';
 import { estimateFrames, loadAsfAmc, loadBvh, type LoadedClip } from './loadInput';
 import { encodePng } from './png';
 import { InputError } from '../mocap/errors';
-import { rasterTriangle } from '../similarity/triangleRaster';
+import { rasterTriangle } from '../similarity/picture';
 import { inputNames, runCompare } from './compare';
 import { runCorpus } from './corpus';
 import { mergeOutputs } from './corpusOutput';

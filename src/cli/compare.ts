@@ -7,7 +7,7 @@ import { writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { crossRequest, crossState } from '../similarity/cross';
 import { dynamicTimeWarp } from '../similarity/dtw';
-import { rasterRectangle } from '../similarity/rectangleRaster';
+import { rasterRectangle } from '../similarity/picture';
 import { angleOfDistance, autoThetaHalf, betaFromThetaHalf, median } from '../similarity/sensitivity';
 import type { AnalyzeArgs } from './args';
 import type { DistanceEngine } from './engine';

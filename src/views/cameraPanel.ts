@@ -17,7 +17,8 @@ import { DEFAULT_MASK_PARAMS, type MaskParams } from '../camera/image';
 import { loadMasksKernel } from '../camera/masksKernel';
 import type { MaskReply, VisionEngine, VisionReply, VisionRequest, VisionSettings } from '../camera/messages';
 import { bodyImageGraph } from '../camera/graph';
-import { displayLut, pixelToPair, rasterWindow } from '../camera/raster';
+import { rasterWindow, windowCellAt } from '../camera/raster';
+import { contrastLut } from '../similarity/colour';
 import { toDot } from '../graph';
 import { MaskSession } from '../camera/session';
 import { openVideoFrames, type VideoFrames } from '../camera/videoFile';
@@ -231,7 +232,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
   let countdownTimer = 0;
   let destroyed = false;
   let fullView: TriangleView | null = null;
-  let lut = displayLut(null);
+  let lut = contrastLut(null);
   let raster = new Uint32Array(0);
   let rasterImage: ImageData | null = null;
   let lastReply: MaskReply | null = null;
@@ -580,7 +581,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
     const r = live.getBoundingClientRect();
     const px = Math.floor(((ev.clientX - r.left) / r.width) * live.width);
     const py = Math.floor(((ev.clientY - r.top) / r.height) * live.height);
-    const pair = pixelToPair(session.windowView(), px, py);
+    const pair = windowCellAt(session.windowView(), px, py);
     if (pair) showPair(pair.i, pair.j);
   });
 
@@ -660,7 +661,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps =
   });
   contrastInput.addEventListener('input', () => {
     const v = Number(contrastInput.value);
-    lut = displayLut(v === 0 ? null : v / 100);
+    lut = contrastLut(v === 0 ? null : v / 100);
     contrastOut.textContent = v === 0 ? 'off' : `Z½ ${(v / 100).toFixed(2)}`;
     drawLive();
   });

@@ -1,11 +1,11 @@
 /**
- * The speed track under the plot: |dΨ/dt| = D(Ψ_i, Ψ_(i−1)) · fps (MATH.md §4), on the plot's
- * time axis. Slow stretches are where the identity axis of the triangle is wide and bright.
+ * The speed track under the plot: |dΨ/dt| = D(Ψ_i, Ψ_(i−1)) · fps (docs/conventions.md,
+ * "Distances and similarities"), on the plot's time axis. Slow stretches are where the identity axis of the triangle is wide and bright.
  * A click or drag on it moves the time cursor.
  */
 import { axisLeft, format, scaleLinear, select } from 'd3';
-import { PLOT_MARGIN } from './triangle';
-import type { Viewport } from './triangleGeometry';
+import type { Viewport } from '../similarity/triangleGeometry';
+import { PLOT_MARGIN } from './plotOverlay';
 
 export interface SpeedTrack {
   setData(speed: Float32Array | null): void;

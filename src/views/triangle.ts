@@ -18,33 +18,23 @@
  *
  * Only what is visible is computed, at screen resolution: an overview of the whole triangle
  * first, then, when zoomed, the visible window tile by tile (nearest the middle first) down to
- * single frames. Requests that leave the screen are cancelled.
+ * single frames. Requests that leave the screen are cancelled. The tile scheduler decides
+ * what to fetch and keep (docs/triangle-plot.md §2); this view draws and handles input.
  */
-import { axisBottom, axisLeft, axisTop, scaleLinear, select, type Selection } from 'd3';
+import { axisBottom, axisLeft, axisTop, scaleLinear, select } from 'd3';
 import type { TileRequest } from '../similarity/tile';
 import { encodeNpy } from '../similarity/npy';
 import { autoSensitivity, autoThetaRequest, betaFromThetaHalf } from '../similarity/sensitivity';
-import { ColourLut, colourValues, legendColour, type Channels, type SourceKind } from './colour';
+import { ColourLut, colourValues, legendColour, type Channels } from '../similarity/colour';
+import type { TriangleSource } from '../similarity/source';
 import {
-  cellAt, centreOn, clampViewport, fitViewport, pairTransform, panBy, resizeViewport, toScreen, visibleRange,
-  zoomAt, type Viewport,
-} from './triangleGeometry';
-import { allTiles, overviewStep, targetStep, tileKey, tileRequest, visibleTiles, TILE, type TileKey } from './tiles';
+  cellAt, cellCentre, clampViewport, fitViewport, pairTransform, panBy, resizeViewport, spanCorners, toScreen,
+  visibleFrames, visibleRange, zoomAt, type Viewport,
+} from '../similarity/triangleGeometry';
+import { overviewStep, targetStep } from '../similarity/tilePyramid';
+import { TileScheduler, type CachedTile } from '../similarity/tileScheduler';
 import { downloadBlob } from './download';
-
-export interface TileValues { a: Float32Array; b: Float32Array; rows: number; cols: number }
-
-export interface TriangleSource {
-  /** Number of frames. */
-  n: number;
-  /** Frames per second, for the time axes. */
-  fps: number;
-  kind: SourceKind;
-  /** Names the exports and the plot's description, e.g. the clip's file name. */
-  label?: string;
-  /** Values of a rectangle of pairs, row-major rows × cols (see TileRequest). Reject on abort. */
-  tile(req: TileRequest, signal: AbortSignal): Promise<TileValues>;
-}
+import { overlayPoint, PLOT_MARGIN, spanPath } from './plotOverlay';
 
 export interface TriangleOptions {
   /** Heading shown over the toolbar (omit for none). */
@@ -103,29 +93,10 @@ export interface TriangleView {
   destroy(): void;
 }
 
-/** Tiles kept beyond the overview (each ~190 KB with its bitmap). */
-const CACHE_LIMIT = 360;
-/** Requests queued at once; the pool runs one at a time, so two keep it busy. */
-const MAX_IN_FLIGHT = 2;
-/** Tiles fetched in one request at most. */
-const MAX_RUN = 12;
-
-interface InFlight { ctl: AbortController; ids: string[] }
-/** Space around the plot for the axes; the speed track uses the same left and right. */
-export const PLOT_MARGIN = { left: 46, right: 12, top: 24, bottom: 36 };
 const MARGIN = PLOT_MARGIN;
 
-interface CachedTile {
-  key: TileKey;
-  req: TileRequest;
-  rows: number;
-  cols: number;
-  a: Float32Array;
-  b: Float32Array;
-  canvas: HTMLCanvasElement;
-  colourVersion: number;
-  used: number;
-}
+/** A cached tile's bitmap, coloured under one colour version. */
+interface TileBitmap { canvas: HTMLCanvasElement; colourVersion: number }
 
 let uid = 0;
 
@@ -216,7 +187,6 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   let generation = 0;
   let vp: Viewport = { width: 100, height: 50, x0: 0, y0: 0, k: 1 };
   let dpr = Math.max(1, Math.min(3, window.devicePixelRatio || 1));
-  let ovStep = 1;
   let channels: Channels = 'both';
   let thetaMode: number | 'auto' = 'auto';
   let thetaAutoValue: number | null = null;
@@ -227,18 +197,23 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   let hover: { i: number; j: number } | null = null;
   let hoverValues: { a: number; b: number; exact: boolean } | null = null;
   let hoverAbort: AbortController | null = null;
-  const cache = new Map<string, CachedTile>();
-  /** Requests on their way, by the id of each tile they will fill. */
-  const inFlight = new Map<string, InFlight>();
   let probing = false;
   let probeAbort: AbortController | null = null;
-  let overview: TileKey[] = [];
-  let overviewIds = new Set<string>();
-  let overviewLeft = 0;
   let overviewStart = 0;
-  let ready = false;
-  let useClock = 0;
   let drawQueued = false;
+  const tiles = new TileScheduler({
+    onTiles: () => { requestDraw(); schedule(); },
+    onProgress: (f) => emit('progress', f),
+    onReady: () => {
+      requestDraw();
+      const n = source?.n ?? 0;
+      // The first complete picture is painted in the coming frame.
+      requestAnimationFrame(() => emit('ready', { ms: performance.now() - overviewStart, n }));
+    },
+    onError: (err) => emit('error', err),
+  });
+  /** Bitmaps of the cached tiles, dropped with them. */
+  const bitmaps = new WeakMap<CachedTile, TileBitmap>();
   const listeners: { [K in keyof TriangleEvents]?: Set<(e: TriangleEvents[K]) => void> } = {};
 
   function emit<K extends keyof TriangleEvents>(event: K, e: TriangleEvents[K]): void {
@@ -281,14 +256,28 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   function tileCanvas(t: CachedTile): HTMLCanvasElement {
-    if (t.colourVersion !== colourVersion) {
-      const g = t.canvas.getContext('2d')!;
+    let bm = bitmaps.get(t);
+    if (!bm) {
+      const canvas = document.createElement('canvas');
+      canvas.width = Math.max(1, t.cols);
+      canvas.height = Math.max(1, t.rows);
+      bm = { canvas, colourVersion: -1 };
+      bitmaps.set(t, bm);
+    }
+    if (bm.colourVersion !== colourVersion) {
+      const g = bm.canvas.getContext('2d')!;
       const img = g.createImageData(t.cols, t.rows);
       colourValues(t.a, t.b, t.rows * t.cols, lut, channels, new Uint32Array(img.data.buffer));
       g.putImageData(img, 0, 0);
-      t.colourVersion = colourVersion;
+      bm.colourVersion = colourVersion;
     }
-    return t.canvas;
+    return bm.canvas;
+  }
+
+  /** Tells the views aligned with the plot's time axis (speed track, motif band, highlights). */
+  function emitView(): void {
+    if (!source) return;
+    emit('view', { ...visibleFrames(vp, source.n), viewport: vp });
   }
 
   // ---- layout
@@ -313,10 +302,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     if (source) {
       vp = resizeViewport(vp, w, h, source.n);
       const s = overviewStep(source.n, w, h, dpr);
-      if (s !== ovStep) { ovStep = s; startOverview(false); }
-      // Views aligned with the plot's time axis (speed track, motif band, highlights) follow.
-      const v = visibleRange(vp, source.n);
-      emit('view', { from: Math.max(0, Math.floor(v.x0)), to: Math.min(source.n, Math.ceil(v.x1)), viewport: vp });
+      if (s !== tiles.overviewStep) tiles.setOverview(s);
+      emitView();
     } else {
       vp = { ...vp, width: w, height: h };
     }
@@ -325,31 +312,6 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   // ---- computing
-  function touch(t: CachedTile): void { t.used = ++useClock; }
-
-  function evict(): void {
-    if (cache.size <= CACHE_LIMIT + overview.length) return;
-    const pinned = new Set(overview.map((t) => t.id));
-    const candidates = [...cache.values()].filter((t) => !pinned.has(t.key.id)).sort((p, q) => p.used - q.used);
-    const excess = cache.size - CACHE_LIMIT - overview.length;
-    for (let k = 0; k < excess && k < candidates.length; k++) cache.delete(candidates[k]!.key.id);
-  }
-
-  function abortAll(): void {
-    for (const g of inFlight.values()) g.ctl.abort();
-    inFlight.clear();
-  }
-
-  function startOverview(resetView: boolean): void {
-    if (!source) return;
-    abortAll();
-    if (resetView) vp = fitViewport(source.n, vp.width, vp.height);
-    overview = allTiles(source.n, ovStep);
-    overviewIds = new Set(overview.map((t) => t.id));
-    overviewLeft = overview.filter((t) => !cache.has(t.id)).length;
-    ready = overviewLeft === 0;
-  }
-
   async function probeTheta(src: TriangleSource, gen: number): Promise<void> {
     // The same grid of pairs and the same rule as the command line (src/similarity/sensitivity.ts).
     const ctl = new AbortController();
@@ -370,109 +332,14 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     }
   }
 
-  function wantedTiles(): TileKey[] {
-    if (!source) return [];
-    const out: TileKey[] = [];
-    for (const t of overview) if (!cache.has(t.id)) out.push(t);
-    const step = targetStep(vp, dpr, ovStep);
-    if (step < ovStep) for (const t of visibleTiles(vp, source.n, step)) if (!cache.has(t.id)) out.push(t);
-    return out;
-  }
-
   function schedule(): void {
     const src = source;
+    // Distances wait for automatic θ½: the first tiles are coloured with it.
     if (!src || (src.kind === 'distance' && thetaAutoValue === null && probing)) return;
-    const wanted = wantedTiles();
-    const wantedIds = new Set(wanted.map((t) => t.id));
-    // Cancel what left the screen (superseded by a newer view).
-    for (const g of new Set(inFlight.values())) {
-      if (!g.ids.some((tid) => wantedIds.has(tid))) {
-        g.ctl.abort();
-        for (const tid of g.ids) if (inFlight.get(tid) === g) inFlight.delete(tid);
-      }
-    }
-    const groups = new Set(inFlight.values()).size;
-    let free = MAX_IN_FLIGHT - groups;
-    for (const t of wanted) {
-      if (free <= 0) break;
-      if (inFlight.has(t.id)) continue;
-      fetchGroup(src, rowRun(t, wantedIds));
-      free--;
-    }
-    plot.dataset.pending = String(wanted.length);
-    plot.dataset.step = String(targetStep(vp, dpr, ovStep));
-    plot.dataset.complete = String(wanted.length === 0 && ready);
-  }
-
-  /**
-   * The wanted tiles of t's row contiguous with it, as one request: fewer round trips to the
-   * workers, and a band of rows is what the kernel is fastest at.
-   */
-  function rowRun(t: TileKey, wanted: Set<string>): TileKey[] {
-    const free = (b: number) => {
-      const id = `${t.step}:${t.a}:${b}`;
-      return wanted.has(id) && !inFlight.has(id) && !cache.has(id);
-    };
-    let b0 = t.b;
-    let b1 = t.b;
-    while (b1 - b0 + 1 < MAX_RUN && free(b1 + 1)) b1++;
-    while (b1 - b0 + 1 < MAX_RUN && b0 - 1 >= t.a && free(b0 - 1)) b0--;
-    const run: TileKey[] = [];
-    for (let b = b0; b <= b1; b++) run.push(tileKey(t.step, t.a, b));
-    return run;
-  }
-
-  function fetchGroup(src: TriangleSource, run: TileKey[]): void {
-    const gen = generation;
-    const group: InFlight = { ctl: new AbortController(), ids: run.map((t) => t.id) };
-    for (const id of group.ids) inFlight.set(id, group);
-    const first = tileRequest(run[0]!, src.n);
-    const last = tileRequest(run[run.length - 1]!, src.n);
-    const req: TileRequest = { i0: first.i0, i1: first.i1, j0: first.j0, j1: last.j1, step: first.step };
-    src.tile(req, group.ctl.signal).then((r) => {
-      if (gen !== generation || group.ctl.signal.aborted) return;
-      for (const id of group.ids) if (inFlight.get(id) === group) inFlight.delete(id);
-      const step = first.step ?? 1;
-      for (const t of run) {
-        const tr = tileRequest(t, src.n);
-        const c0 = (tr.j0 - req.j0) / step;
-        const cols = Math.ceil((tr.j1 - tr.j0) / step);
-        const rows = r.rows;
-        const a = new Float32Array(rows * cols);
-        const b = new Float32Array(rows * cols);
-        for (let row = 0; row < rows; row++) {
-          a.set(r.a.subarray(row * r.cols + c0, row * r.cols + c0 + cols), row * cols);
-          b.set(r.b.subarray(row * r.cols + c0, row * r.cols + c0 + cols), row * cols);
-        }
-        addTile(t, tr, rows, cols, a, b, src);
-      }
-      evict();
-      requestDraw();
-      schedule();
-    }, (err: unknown) => {
-      for (const id of group.ids) if (inFlight.get(id) === group) inFlight.delete(id);
-      if (gen !== generation || group.ctl.signal.aborted) return;
-      emit('error', err instanceof Error ? err : new Error(String(err)));
-    });
-  }
-
-  function addTile(t: TileKey, req: TileRequest, rows: number, cols: number, a: Float32Array, b: Float32Array, src: TriangleSource): void {
-    const c = document.createElement('canvas');
-    c.width = Math.max(1, cols);
-    c.height = Math.max(1, rows);
-    const entry: CachedTile = { key: t, req, rows, cols, a, b, canvas: c, colourVersion: -1, used: 0 };
-    touch(entry);
-    cache.set(t.id, entry);
-    if (!ready && t.step === ovStep && overviewIds.has(t.id)) {
-      overviewLeft--;
-      emit('progress', 1 - overviewLeft / Math.max(1, overview.length));
-      if (overviewLeft <= 0) {
-        ready = true;
-        requestDraw();
-        // The first complete picture is painted in the coming frame.
-        requestAnimationFrame(() => emit('ready', { ms: performance.now() - overviewStart, n: src.n }));
-      }
-    }
+    const st = tiles.schedule(vp, dpr);
+    plot.dataset.pending = String(st.pending);
+    plot.dataset.step = String(st.step);
+    plot.dataset.complete = String(st.complete);
   }
 
   // ---- drawing
@@ -483,13 +350,12 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   function trianglePath(g: CanvasRenderingContext2D, n: number): void {
-    const a = toScreen(vp, -0.5, 0);
-    const b = toScreen(vp, n - 0.5, 0);
-    const c = toScreen(vp, (n - 1) / 2, n / 2);
     g.beginPath();
-    g.moveTo(a.px * dpr, a.py * dpr);
-    g.lineTo(b.px * dpr, b.py * dpr);
-    g.lineTo(c.px * dpr, c.py * dpr);
+    spanCorners(0, n - 1).forEach((p, k) => {
+      const s = toScreen(vp, p.x, p.h);
+      if (k === 0) g.moveTo(s.px * dpr, s.py * dpr);
+      else g.lineTo(s.px * dpr, s.py * dpr);
+    });
     g.closePath();
   }
 
@@ -507,30 +373,19 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
       ctx.clip();
       ctx.imageSmoothingEnabled = false;
       ctx.setTransform(...pairTransform(vp, dpr));
-      const target = targetStep(vp, dpr, ovStep);
-      const levels = [ovStep];
-      if (target * 2 < ovStep) levels.push(target * 2);
-      if (target < ovStep) levels.push(target);
       // Each tile is drawn about a device pixel larger than it is: edges of rotated images are
       // antialiased, and without the overlap the seams between tiles show as faint lines.
       const bleed = 1.2 / (vp.k * dpr);
-      for (const step of levels) {
-        const tiles = step === ovStep && visibleAll() ? overview : visibleTiles(vp, n, step);
-        for (const key of tiles) {
-          const t = cache.get(key.id);
-          if (!t) continue;
-          touch(t);
-          const r = t.req;
-          ctx.drawImage(tileCanvas(t), r.j0 - 0.5 - bleed / 2, r.i0 - 0.5 - bleed / 2, t.cols * step + bleed, t.rows * step + bleed);
-        }
+      for (const t of tiles.drawList(vp, dpr, visibleAll())) {
+        const r = t.req;
+        const step = t.key.step;
+        ctx.drawImage(tileCanvas(t), r.j0 - 0.5 - bleed / 2, r.i0 - 0.5 - bleed / 2, t.cols * step + bleed, t.rows * step + bleed);
       }
       ctx.restore();
     }
     drawAxes();
-    if (source) {
-      const n = source.n;
-      outline.attr('d', `M${pt(-0.5, 0)}L${pt(n - 0.5, 0)}L${pt((n - 1) / 2, n / 2)}Z`).attr('visibility', 'visible');
-    } else outline.attr('visibility', 'hidden');
+    if (source) outline.attr('d', spanPath(vp, 0, source.n - 1)).attr('visibility', 'visible');
+    else outline.attr('visibility', 'hidden');
     drawMarks();
     const ms = performance.now() - t0;
     plot.dataset.drawMs = ms.toFixed(2);
@@ -560,10 +415,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     labels.select('.lbl-left').attr('transform', `translate(11,${MARGIN.top + vp.height / 2}) rotate(-90)`).attr('text-anchor', 'middle');
   }
 
-  function pt(x: number, h: number): string {
-    const p = toScreen(vp, x, h);
-    return `${(p.px + MARGIN.left).toFixed(1)},${(p.py + MARGIN.top).toFixed(1)}`;
-  }
+  const pt = (x: number, h: number) => overlayPoint(vp, x, h);
 
   function drawMarks(): void {
     const n = source?.n ?? 0;
@@ -582,12 +434,12 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     if (source && selection && selection.to > selection.from) {
       const a = Math.max(0, selection.from);
       const b = Math.min(n, selection.to) - 1;
-      selectionPath.attr('d', `M${pt(a - 0.5, 0)}L${pt(b + 0.5, 0)}L${pt((a + b) / 2, (b - a + 1) / 2)}Z`).attr('visibility', 'visible');
+      selectionPath.attr('d', spanPath(vp, a, b)).attr('visibility', 'visible');
     } else selectionPath.attr('visibility', 'hidden');
     if (source && hover) {
       const { i, j } = hover;
       hoverPath.attr('d', `M${pt(i, 0)}L${pt((i + j) / 2, (j - i) / 2)}L${pt(j, 0)}`).attr('visibility', 'visible');
-      const p = toScreen(vp, (i + j) / 2, (j - i) / 2);
+      const p = cellCentre(vp, i, j);
       hoverDot.attr('cx', p.px + MARGIN.left).attr('cy', p.py + MARGIN.top).attr('visibility', 'visible');
     } else {
       hoverPath.attr('visibility', 'hidden');
@@ -596,21 +448,6 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   // ---- hover read-out
-  function lookup(i: number, j: number): { a: number; b: number; exact: boolean } | null {
-    // The finest cached tile holding (i, j).
-    let best: CachedTile | null = null;
-    for (let s = 1; s <= ovStep; s *= 2) {
-      const span = TILE * s;
-      const t = cache.get(`${s}:${Math.floor(i / span)}:${Math.floor(j / span)}`);
-      if (t) { best = t; break; }
-    }
-    if (!best) return null;
-    const s = best.key.step;
-    const r = Math.min(best.rows - 1, Math.floor((i - best.req.i0) / s));
-    const c = Math.min(best.cols - 1, Math.floor((j - best.req.j0) / s));
-    return { a: best.a[r * best.cols + c]!, b: best.b[r * best.cols + c]!, exact: s === 1 };
-  }
-
   function hoverInfo(): HoverInfo | null {
     if (!hover) return null;
     const a = hoverValues?.a ?? NaN;
@@ -639,7 +476,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     hover = cell;
     hoverAbort?.abort();
     hoverAbort = null;
-    hoverValues = cell ? lookup(cell.i, cell.j) : null;
+    hoverValues = cell ? tiles.lookup(cell.i, cell.j) : null;
     if (cell && source && !(hoverValues?.exact)) {
       const src = source;
       const ctl = new AbortController();
@@ -669,8 +506,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     const same = next.x0 === vp.x0 && next.y0 === vp.y0 && next.k === vp.k;
     vp = next;
     if (same) return;
-    const v = visibleRange(vp, source.n);
-    emit('view', { from: Math.max(0, Math.floor(v.x0)), to: Math.min(source.n, Math.ceil(v.x1)), viewport: vp });
+    emitView();
     requestDraw();
     schedule();
   }
@@ -777,16 +613,14 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   function setSource(next: TriangleSource | null): void {
-    abortAll();
+    tiles.setSource(next);
     probeAbort?.abort();
     probing = false;
     hoverAbort?.abort();
-    cache.clear();
     generation++;
     source = next;
     hover = null;
     hoverValues = null;
-    ready = false;
     thetaAutoValue = next && next.kind === 'distance' ? null : 15;
     plot.dataset.complete = 'false';
     plot.setAttribute('aria-label', next
@@ -794,12 +628,10 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
       : 'Z/Z* plot (nothing loaded)');
     if (!next) { requestDraw(); updateReadout(); return; }
     overviewStart = performance.now();
-    ovStep = overviewStep(next.n, vp.width, vp.height, dpr);
     vp = fitViewport(next.n, vp.width, vp.height);
-    startOverview(true);
+    tiles.setOverview(overviewStep(next.n, vp.width, vp.height, dpr));
     rebuildLut();
-    const v = visibleRange(vp, next.n);
-    emit('view', { from: Math.max(0, Math.floor(v.x0)), to: Math.min(next.n, Math.ceil(v.x1)), viewport: vp });
+    emitView();
     if (next.kind === 'distance') {
       const gen = generation;
       void probeTheta(next, gen).then(() => { if (gen === generation) schedule(); });
@@ -837,7 +669,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   async function exportNpy(): Promise<void> {
     if (!source) return;
     const v = visibleRange(vp, source.n);
-    let step = targetStep(vp, dpr, ovStep);
+    let step = targetStep(vp, dpr, tiles.overviewStep);
     // Keep each array under ~64 MB.
     while (Math.ceil((v.i1 - v.i0) / step) * Math.ceil((v.j1 - v.j0) / step) > 16e6) step *= 2;
     const req: TileRequest = { i0: v.i0, i1: v.i1, j0: v.j0, j1: v.j1, step };
@@ -879,17 +711,13 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
       return () => { set.delete(f); };
     },
     destroy() {
-      abortAll();
+      tiles.destroy();
       probeAbort?.abort();
       generation++;
       resize.disconnect();
-      cache.clear();
       root.remove();
     },
   };
 }
 
-export type { Channels, SourceKind } from './colour';
-export type { Viewport } from './triangleGeometry';
-/** The d3 selection type, re-exported for panels that extend the overlay. */
-export type OverlaySelection = Selection<SVGSVGElement, unknown, null, undefined>;
+export { PLOT_MARGIN } from './plotOverlay';

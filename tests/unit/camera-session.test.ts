@@ -3,7 +3,8 @@ import { backgroundImage, figureFrame, figureMask, performancePose, type Perform
 import { centredGrid, gridSpecFor } from '../../src/camera/grid';
 import { loadMasksKernelNode } from '../../src/camera/masksKernelNode';
 import { maskOverlapTileReference } from '../../src/camera/overlap';
-import { displayLut, frameToPixel, pixelToPair, rasterWindow } from '../../src/camera/raster';
+import { rasterWindow, windowCellAt } from '../../src/camera/raster';
+import { contrastLut } from '../../src/similarity/colour';
 import { MaskSession } from '../../src/camera/session';
 import { decodeY4m, encodeY4m, y4mFrameBytes, y4mHeader } from '../../src/camera/y4m';
 
@@ -85,19 +86,18 @@ describe('live triangle raster', () => {
   it('maps pixels to frame pairs with the identity axis at the bottom and time to the right', () => {
     const Wn = view.window;
     // Bottom row, even columns: the diagonal cells of consecutive frames.
-    expect(pixelToPair(view, 0, Wn - 1)).toEqual({ i: view.end - Wn + 1, j: view.end - Wn + 1 });
-    expect(pixelToPair(view, 2 * Wn - 2, Wn - 1)).toEqual({ i: view.end, j: view.end });
-    expect(frameToPixel(view, view.end)).toBe(2 * Wn - 2);
+    expect(windowCellAt(view, 0, Wn - 1)).toEqual({ i: view.end - Wn + 1, j: view.end - Wn + 1 });
+    expect(windowCellAt(view, 2 * Wn - 2, Wn - 1)).toEqual({ i: view.end, j: view.end });
     // The apex: the oldest against the newest frame.
-    const apex = pixelToPair(view, Wn - 1, 0)!;
+    const apex = windowCellAt(view, Wn - 1, 0)!;
     expect(apex.j - apex.i).toBe(Wn - 1);
     // Outside the triangle.
-    expect(pixelToPair(view, 0, 0)).toBeNull();
+    expect(windowCellAt(view, 0, 0)).toBeNull();
   });
 
   it('draws the identity axis white for the symmetric part and red for the one-arm part', () => {
     const out = new Uint32Array(2 * view.window * view.window);
-    const lut = displayLut(null);
+    const lut = contrastLut(null);
     // Scrub to the end of the symmetric part, then to the end of the one-arm part.
     const colourAt = (end: number) => {
       s.showUpTo(end);
@@ -114,16 +114,6 @@ describe('live triangle raster', () => {
     // The empty frames at the start: Z = 0, black.
     const empty = colourAt(2);
     expect(empty).toEqual({ r: 0, g: 0, b: 0, a: 255 });
-  });
-
-  it('contrast maps Z through exp(−β(1 − Z)) without touching the values', () => {
-    const raw = displayLut(null);
-    const c = displayLut(0.75);
-    expect(raw[1024]).toBe(255);
-    expect(c[1024]).toBe(255);
-    // Z = 0.75 shows at half brightness.
-    expect(c[768]).toBe(128);
-    expect(raw[768]).toBe(191);
   });
 });
 

@@ -22,7 +22,7 @@ import type { Clip } from '../../src/mocap/types';
 import { crossRequest, crossState } from '../../src/similarity/cross';
 import { dynamicTimeWarp } from '../../src/similarity/dtw';
 import { decodeNpy } from '../../src/similarity/npy';
-import { rasterRectangle, rectanglePixelToPair, rectangleSize } from '../../src/similarity/rectangleRaster';
+import { rasterRectangle, rectanglePixelToPair, rectangleSize } from '../../src/similarity/picture';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { dataPath, describeData, readData } from '../dataDir';
 import { largestDifference as maxDiff } from './kernel-fixtures';

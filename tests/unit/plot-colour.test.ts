@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { ColourLut, colourValues, legendColour } from '../../src/views/colour';
+import { ColourLut, colourValues, contrastLut, legendColour } from '../../src/similarity/colour';
 import { betaFromThetaHalf, distanceOfAngle } from '../../src/similarity/sensitivity';
 
 const rgba = (w: number) => [w & 0xff, (w >>> 8) & 0xff, (w >>> 16) & 0xff, w >>> 24];
@@ -64,6 +64,35 @@ describe('colour mapping', () => {
     expect(lut.byte(-0.2)).toBe(0);
     expect(lut.byte(NaN)).toBe(0);
     expect(lut.similarity(0.3)).toBe(0.3);
+  });
+
+  it('gives one pair the word colourValues gives it', () => {
+    const a = Float32Array.from({ length: 200 }, (_, k) => (k % 20) / 150);
+    const b = Float32Array.from({ length: 200 }, (_, k) => Math.floor(k / 20) / 130);
+    b[7] = NaN;
+    for (const lut of [new ColourLut('distance', 87), new ColourLut('similarity', 0), contrastLut(0.8)]) {
+      const out = new Uint32Array(200);
+      colourValues(a, b, 200, lut, 'both', out);
+      for (let k = 0; k < 200; k++) expect(lut.word(a[k]!, b[k]!)).toBe(out[k]);
+    }
+  });
+
+  it('has a contrast for similarities: Z½ at half brightness, 1 white, the values untouched', () => {
+    for (const zHalf of [0.5, 0.75, 0.9]) {
+      const lut = contrastLut(zHalf);
+      const beta = Math.LN2 / (1 - zHalf);
+      expect(Math.abs(lut.byte(zHalf) - 127.5)).toBeLessThanOrEqual(1);
+      expect(lut.byte(1)).toBe(255);
+      for (let k = 0; k <= 100; k++) {
+        const z = k / 100;
+        expect(Math.abs(lut.byte(z) - 255 * Math.exp(-beta * (1 - z)))).toBeLessThanOrEqual(1);
+      }
+      expect(lut.similarity(0.42)).toBe(0.42);
+      expect(lut.byte(NaN)).toBe(0);
+    }
+    // Without a contrast, Z shows as it is.
+    expect(contrastLut(null).table).toEqual(new ColourLut('similarity', 0).table);
+    expect(contrastLut(null).byte(0.75)).toBe(191);
   });
 
   it('colours the legend like the plot', () => {

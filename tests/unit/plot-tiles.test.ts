@@ -1,7 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { allTiles, overviewStep, targetStep, tilePairs, tileRequest, visibleTiles, TILE } from '../../src/views/tiles';
-import { cellAt, fitViewport, zoomAt, zoomLimits } from '../../src/views/triangleGeometry';
-import { tileShape } from '../../src/similarity/tile';
+import { allTiles, overviewStep, targetStep, tileRequest, visibleTiles, TILE } from '../../src/similarity/tilePyramid';
+import { cellAt, fitViewport, zoomAt, zoomLimits } from '../../src/similarity/triangleGeometry';
 
 function rng(seed: number): () => number {
   let s = seed >>> 0;
@@ -19,13 +18,6 @@ describe('tile scheduling', () => {
       let wrong = 0;
       for (let i = 0; i < n; i++) for (let j = i; j < n; j++) if (seen[i * n + j] !== 1) wrong++;
       expect(wrong).toBe(0);
-    }
-  });
-
-  it('counts the pairs a tile computes as its request shape', () => {
-    for (const t of allTiles(1000, 4, 32)) {
-      const { rows, cols } = tileShape(tileRequest(t, 1000, 32));
-      expect(tilePairs(t, 1000, 32)).toBe(rows * cols);
     }
   });
 

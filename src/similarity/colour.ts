@@ -1,7 +1,9 @@
 /**
- * D → Z = exp(−βD) → colour, at draw time (MATH.md §4-5), pure. β changes only a lookup
- * table, never D. Red = Z, green = blue = Z*: white = both, red = repetition only,
- * cyan = mirrored repetition only, black = neither.
+ * The colours of the Z/Z* plot (docs/conventions.md, "The Z/Z* plot"; docs/triangle-plot.md §3),
+ * pure: the page's plot, the camera's live window and the command line's PNG all colour
+ * through one table. D → Z = exp(−βD) → byte at draw time: β changes only the table, never D.
+ * Red = Z, green = blue = Z*: white = both, red = repetition only, cyan = mirrored repetition
+ * only, black = neither.
  */
 
 export type Channels = 'Z' | 'Zstar' | 'both';
@@ -12,23 +14,20 @@ export type Channels = 'Z' | 'Zstar' | 'both';
  */
 export type SourceKind = 'distance' | 'similarity';
 
-export interface ColourSpec {
-  kind: SourceKind;
-  /** Sensitivity; ignored for 'similarity'. */
-  beta: number;
-  channels: Channels;
-}
-
 const LUT_SIZE = 4096;
 /** Beyond this D the colour is black to the byte (exp(−βD) < 1/1024). */
 const CUTOFF = Math.log(1024);
 
-/** A byte per value: 4096 bins over the range where exp(−βD) is visible. */
+/** A byte per value: 4096 bins over the range where the colour is visible. */
 export class ColourLut {
   /** One extra entry, 0, for NaN (a pair never computed shows black). */
   readonly table = new Uint8Array(LUT_SIZE + 1);
   /** bins per unit of the tile value */
   readonly scale: number;
+  /**
+   * 'distance': β is the sensitivity, D shows as exp(−βD). 'similarity': Z shows as it is
+   * when β = 0; a β > 0 is a contrast, Z shown as exp(−β(1 − Z)) (see contrastLut).
+   */
   constructor(readonly kind: SourceKind, readonly beta: number) {
     if (kind === 'distance') {
       const dMax = CUTOFF / Math.max(beta, 1e-9);
@@ -36,7 +35,11 @@ export class ColourLut {
       for (let b = 0; b < LUT_SIZE; b++) this.table[b] = Math.round(255 * Math.exp(-beta * (b / this.scale)));
     } else {
       this.scale = LUT_SIZE - 1;
-      for (let b = 0; b < LUT_SIZE; b++) this.table[b] = Math.round((255 * b) / (LUT_SIZE - 1));
+      for (let b = 0; b < LUT_SIZE; b++) {
+        this.table[b] = beta > 0
+          ? Math.round(255 * Math.exp(-beta * (1 - b / (LUT_SIZE - 1))))
+          : Math.round((255 * b) / (LUT_SIZE - 1));
+      }
     }
   }
 
@@ -45,10 +48,30 @@ export class ColourLut {
     return this.table[bin(v, this.scale)]!;
   }
 
+  /** The opaque RGBA word of one pair's values a (D or Z) and b (D* or Z*), both channels. */
+  word(a: number, b: number): number {
+    return rgbaWord(this.table[bin(a, this.scale)]!, this.table[bin(b, this.scale)]!);
+  }
+
   /** The value of Z for a tile value (exact, for read-outs). */
   similarity(v: number): number {
     return this.kind === 'distance' ? Math.exp(-this.beta * v) : Math.min(1, Math.max(0, v));
   }
+}
+
+/**
+ * The table for similarities under a contrast control: `zHalf` null shows Z as it is (the
+ * thesis's figures); a number shows Z = zHalf at half brightness, through exp(−β(1 − Z)) with
+ * β = ln 2 / (1 − zHalf). The stored Z never changes.
+ */
+export function contrastLut(zHalf: number | null): ColourLut {
+  if (zHalf === null) return new ColourLut('similarity', 0);
+  return new ColourLut('similarity', Math.LN2 / Math.max(1e-6, 1 - Math.min(0.999, Math.max(0, zHalf))));
+}
+
+/** Red r and green = blue g as one opaque RGBA word (little-endian: R is the low byte). */
+function rgbaWord(r: number, g: number): number {
+  return (0xff000000 | (g << 16) | (g << 8) | r) >>> 0;
 }
 
 /**
@@ -61,9 +84,7 @@ export function colourValues(a: Float32Array, b: Float32Array, count: number, lu
   const red = channels !== 'Zstar';
   const cyan = channels !== 'Z';
   for (let k = 0; k < count; k++) {
-    const r = red ? table[bin(a[k]!, scale)]! : 0;
-    const g = cyan ? table[bin(b[k]!, scale)]! : 0;
-    out[k] = (0xff000000 | (g << 16) | (g << 8) | r) >>> 0;
+    out[k] = rgbaWord(red ? table[bin(a[k]!, scale)]! : 0, cyan ? table[bin(b[k]!, scale)]! : 0);
   }
 }
 

@@ -1,13 +1,49 @@
 /**
- * The cross-recording Z/Z* picture (docs/compare.md §3) as RGBA pixels, pure (the CLI writes
- * it as PNG): frames of A across (left to right), frames of B up (bottom to top). Red = Z,
- * green = blue = Z* as in the triangle (docs/conventions.md "The Z/Z* plot"): a red line
- * along the diagonal is the same movement in the same tempo, a cyan one the mirror-side
- * performance. A warping path is drawn in yellow, a colour the plot itself never uses.
+ * The command line's Z/Z* pictures as RGBA pixels, pure (it writes them as PNG), coloured
+ * through the plot's colour table (colour.ts): red = Z, green = blue = Z* (docs/conventions.md,
+ * "The Z/Z* plot").
+ *
+ * - The triangle of one recording, placed as on the page (triangleGeometry.ts).
+ * - The rectangle of two (docs/compare.md §3): frames of A across (left to right), frames of
+ *   B up (bottom to top). A red line along the diagonal is the same movement in the same
+ *   tempo, a cyan one the mirror-side performance. A warping path is drawn in yellow, a
+ *   colour the plot itself never uses.
  */
-import type { TriangleImage } from './triangleRaster';
+import { ColourLut, colourValues, type Channels } from './colour';
+import { pictureRaster, rasterPairs } from './triangleGeometry';
 
-export type RectangleImage = TriangleImage;
+export interface RgbaImage {
+  width: number;
+  height: number;
+  /** Row-major RGBA, 8 bits per channel, top row first. */
+  rgba: Uint8ClampedArray;
+}
+
+/**
+ * The triangle from full matrices D, D* (n×n row-major, symmetric), `width` pixels wide and
+ * half as high. `channels` picks Z, Z* or both; outside the triangle is transparent black.
+ */
+export function rasterTriangle(
+  D: Float32Array, Dstar: Float32Array, n: number, beta: number, width: number, channels: Channels = 'both',
+): RgbaImage {
+  const raster = pictureRaster(n, width);
+  const pairs = rasterPairs(raster);
+  const count = raster.width * raster.height;
+  const a = new Float32Array(count);
+  const b = new Float32Array(count);
+  for (let p = 0; p < count; p++) {
+    const i = pairs.i[p]!;
+    if (i < 0) continue;
+    const idx = i * n + pairs.j[p]!;
+    a[p] = D[idx]!;
+    b[p] = Dstar[idx]!;
+  }
+  const rgba = new Uint8ClampedArray(count * 4);
+  const words = new Uint32Array(rgba.buffer);
+  colourValues(a, b, count, new ColourLut('distance', beta), channels, words);
+  for (let p = 0; p < count; p++) if (pairs.i[p]! < 0) words[p] = 0;
+  return { width: raster.width, height: raster.height, rgba };
+}
 
 /** Pixel size for a rows × cols rectangle whose longer side gets `size` pixels. */
 export function rectangleSize(rows: number, cols: number, size: number): { width: number; height: number } {
@@ -30,20 +66,16 @@ export function rectanglePixelToPair(px: number, py: number, width: number, heig
 export function rasterRectangle(
   D: Float32Array, Dstar: Float32Array, rows: number, cols: number, beta: number, size: number,
   path?: { a: ArrayLike<number>; b: ArrayLike<number> },
-): RectangleImage {
+): RgbaImage {
   const { width, height } = rectangleSize(rows, cols, size);
   const rgba = new Uint8ClampedArray(width * height * 4);
+  const words = new Uint32Array(rgba.buffer);
+  const lut = new ColourLut('distance', beta);
   for (let py = 0; py < height; py++) {
     for (let px = 0; px < width; px++) {
       const [a, b] = rectanglePixelToPair(px, py, width, height, rows, cols)!;
       const idx = b * cols + a;
-      const z = Math.exp(-beta * D[idx]!);
-      const zs = Math.exp(-beta * Dstar[idx]!);
-      const o = (py * width + px) * 4;
-      rgba[o] = z * 255;
-      rgba[o + 1] = zs * 255;
-      rgba[o + 2] = zs * 255;
-      rgba[o + 3] = 255;
+      words[py * width + px] = lut.word(D[idx]!, Dstar[idx]!);
     }
   }
   if (path) {

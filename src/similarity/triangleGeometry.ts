@@ -1,12 +1,46 @@
 /**
- * Geometry of the rotated Z/Z* triangle (MATH.md §5), pure (no DOM) so it is unit-tested.
+ * Geometry of the rotated Z/Z* triangle (docs/triangle-plot.md §1), pure: the page's zoomable
+ * plot, the command line's PNG and the camera's live window all place cells with it.
  *
  * Plot coordinates, in frames: x = (i + j)/2 runs along the identity axis (time), h = (j − i)/2
- * is the height above it (half the lag). One scale `k` (CSS pixels per frame) serves both axes
- * so the triangle stays right-angled whatever the zoom. Screen y grows downwards; the bottom
- * edge of the plot is at height `y0`, the left edge at time `x0`.
+ * is the height above it (half the lag). Cell (i, j) is the square of side 1 (rotated 45°)
+ * around that point; in frame coordinates u = x − h, v = x + h it is [i − ½, i + ½] ×
+ * [j − ½, j + ½], so the cell under a point is the pair of nearest frames (u, v).
  */
 
+/** A point of the plot: x along the identity axis, h above it, both in frames. */
+export interface PlotPoint { x: number; h: number }
+
+/** Two frames, i ≤ j: one cell of the triangle. */
+export interface FramePair { i: number; j: number }
+
+/**
+ * The cell holding frame coordinates (u, v) = (x − h, x + h) of an n-frame triangle, or null
+ * outside it. Halves round up, so a point on an edge belongs to the cell above or right of it.
+ */
+function nearestPair(u: number, v: number, n: number): FramePair | null {
+  // + 0 turns a rounded −0 into 0
+  const i = Math.round(u) + 0;
+  const j = Math.round(v) + 0;
+  if (i < 0 || j > n - 1 || i > j) return null;
+  return { i, j };
+}
+
+/**
+ * The three corners of the sub-triangle of frames a..b (inclusive): the outer edges of its
+ * cells on the identity axis and its apex, cell (a, b). Frames 0..n − 1 give the whole plot.
+ */
+export function spanCorners(a: number, b: number): [PlotPoint, PlotPoint, PlotPoint] {
+  return [{ x: a - 0.5, h: 0 }, { x: b + 0.5, h: 0 }, { x: (a + b) / 2, h: (b - a + 1) / 2 }];
+}
+
+// ───────────────────────────── the page's plot: a zoomable viewport ─────────────────────────────
+
+/**
+ * What the page's plot shows. One scale `k` (CSS pixels per frame) serves both axes so the
+ * triangle stays right-angled whatever the zoom. Screen y grows downwards; the bottom edge of
+ * the plot is at height `y0`, the left edge at time `x0`.
+ */
 export interface Viewport {
   /** Plot size in CSS pixels. */
   width: number;
@@ -18,8 +52,6 @@ export interface Viewport {
   /** CSS pixels per frame, both axes. */
   k: number;
 }
-
-export interface PlotPoint { x: number; h: number }
 
 /** The largest cell size we zoom to: a single frame pair becomes a big diamond. */
 export const MAX_PIXELS_PER_FRAME = 48;
@@ -33,14 +65,10 @@ export function toScreen(vp: Viewport, x: number, h: number): { px: number; py: 
 }
 
 /** The frame pair (i ≤ j) whose cell holds the screen point, or null outside the triangle. */
-export function cellAt(vp: Viewport, px: number, py: number, n: number): { i: number; j: number } | null {
+export function cellAt(vp: Viewport, px: number, py: number, n: number): FramePair | null {
   const { x, h } = toPlot(vp, px, py);
   if (h < 0) return null;
-  // + 0 turns a rounded −0 into 0
-  const i = Math.round(x - h) + 0;
-  const j = Math.round(x + h) + 0;
-  if (i < 0 || j > n - 1 || i > j) return null;
-  return { i, j };
+  return nearestPair(x - h, x + h, n);
 }
 
 /** Screen position of the centre of cell (i, j). */
@@ -90,11 +118,6 @@ export function panBy(vp: Viewport, dx: number, dy: number, n: number): Viewport
   return clampViewport({ ...vp, x0: vp.x0 - dx / vp.k, y0: vp.y0 + dy / vp.k }, n);
 }
 
-/** Centres the view on time x (frames), keeping the zoom. */
-export function centreOn(vp: Viewport, x: number, n: number): Viewport {
-  return clampViewport({ ...vp, x0: x - vp.width / vp.k / 2 }, n);
-}
-
 /** Resizes, keeping the left edge and the zoom relative to the whole triangle. */
 export function resizeViewport(vp: Viewport, width: number, height: number, n: number): Viewport {
   const before = zoomLimits(n, vp.width, vp.height).kMin;
@@ -124,6 +147,12 @@ export function visibleRange(vp: Viewport, n: number): VisibleRange {
   };
 }
 
+/** The frames [from, to) whose time lies on screen. */
+export function visibleFrames(vp: Viewport, n: number): { from: number; to: number } {
+  const v = visibleRange(vp, n);
+  return { from: Math.max(0, Math.floor(v.x0)), to: Math.min(n, Math.ceil(v.x1)) };
+}
+
 /**
  * Canvas transform (a, b, c, d, e, f) that draws an image whose column u is frame j and row v
  * is frame i (both in frames) into device pixels of the rotated plot:
@@ -139,4 +168,47 @@ export function stepForScale(k: number, dpr: number): number {
   const framesPerPixel = 1 / (k * dpr);
   if (!(framesPerPixel > 1)) return 1;
   return 2 ** Math.floor(Math.log2(framesPerPixel));
+}
+
+// ───────────────────────────── rasters of the whole triangle ─────────────────────────────
+
+/**
+ * A raster holding the whole triangle of n frames edge to edge: frame −½ at the left edge
+ * and n − ½ at the right, the identity axis along the bottom edge, the apex (height n/2) at
+ * the top. Width and height scale independently. The command line's PNG is one (`width` ×
+ * round(width/2)), the camera's live window another (2W × W for a window of W frames).
+ */
+export interface TriangleRaster { width: number; height: number; n: number }
+
+/** The command line's picture of n frames, `width` pixels wide: half as high. */
+export function pictureRaster(n: number, width: number): TriangleRaster {
+  return { width, height: Math.max(1, Math.round(width / 2)), n };
+}
+
+/**
+ * The cell under the centre of pixel (px, py), py counted from the top; null outside the
+ * triangle or the raster. Exact: the centre's frame coordinates are ratios of integers, so a
+ * centre on a cell edge always goes to the same side (nearestPair's), whatever the sizes.
+ */
+export function pixelToPair(r: TriangleRaster, px: number, py: number): FramePair | null {
+  const { width: w, height: H, n } = r;
+  if (!(px >= 0 && px < w && py >= 0 && py < H)) return null;
+  // x = ((px + ½)/w)·n − ½ and h = ((H − py − ½)/H)·(n/2), both times 4wH (integers).
+  const x4 = 2 * H * (2 * px + 1) * n - 2 * w * H;
+  const h4 = w * (2 * (H - py) - 1) * n;
+  const scale = 4 * w * H;
+  return nearestPair((x4 - h4) / scale, (x4 + h4) / scale, n);
+}
+
+/** The cell of every pixel, row-major: frames i and j, −1 in both outside the triangle. */
+export function rasterPairs(r: TriangleRaster): { i: Int32Array; j: Int32Array } {
+  const i = new Int32Array(r.width * r.height).fill(-1);
+  const j = new Int32Array(r.width * r.height).fill(-1);
+  for (let py = 0, o = 0; py < r.height; py++) {
+    for (let px = 0; px < r.width; px++, o++) {
+      const p = pixelToPair(r, px, py);
+      if (p) { i[o] = p.i; j[o] = p.j; }
+    }
+  }
+  return { i, j };
 }

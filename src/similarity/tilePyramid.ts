@@ -1,12 +1,12 @@
 /**
- * Which tiles of D/D* the triangle needs (ARCHITECTURE.md, "Scale"), pure.
+ * Which tiles of D/D* the plot needs (docs/triangle-plot.md §2), pure.
  *
  * Tiles live on a pyramid of power-of-two steps s: tile (a, b) at step s samples rows
  * i = a·T·s + r·s and columns j = b·T·s + c·s (r, c < T). A texel stands for the block
  * [i, i + s) × [j, j + s), so a coarser level covers whatever a finer one lacks while it is
  * being computed. Memory and time follow the screen, not N².
  */
-import type { TileRequest } from '../similarity/tile';
+import type { TileRequest } from './tile';
 import { stepForScale, visibleRange, zoomLimits, type Viewport, type VisibleRange } from './triangleGeometry';
 
 /** Samples per tile side. */
@@ -104,10 +104,4 @@ export function allTiles(n: number, step: number, size = TILE): TileKey[] {
   const out: TileKey[] = [];
   for (let lag = 0; lag < m; lag++) for (let a = 0; a + lag < m; a++) out.push(tileKey(step, a, a + lag));
   return out;
-}
-
-/** Number of frame pairs a tile computes (for progress). */
-export function tilePairs(t: TileKey, n: number, size = TILE): number {
-  const r = tileRequest(t, n, size);
-  return Math.ceil((r.i1 - r.i0) / t.step) * Math.ceil((r.j1 - r.j0) / t.step);
 }
