@@ -38,7 +38,7 @@ export function tileRequest(t: TileKey, n: number, size = TILE): TileRequest {
  * The step at which the whole triangle is drawn at screen resolution (fewer frames per texel
  * than per device pixel): the overview that is computed first and always kept.
  */
-export function overviewStep(n: number, width: number, height: number, dpr: number): number {
+export function screenOverviewStep(n: number, width: number, height: number, dpr: number): number {
   return stepForScale(zoomLimits(n, width, height).kMin, dpr);
 }
 

@@ -7,7 +7,7 @@
  *
  *   const tiles = new TileScheduler({ onTiles: () => { draw(); tiles.schedule(vp, dpr); } });
  *   tiles.setSource(source);
- *   tiles.setOverview(overviewStep(source.n, vp.width, vp.height, dpr));
+ *   tiles.setOverview(screenOverviewStep(source.n, vp.width, vp.height, dpr));
  *   tiles.schedule(vp, dpr);      // again whenever the view moves
  *   for (const t of tiles.drawList(vp, dpr, whole)) paint(t);
  */

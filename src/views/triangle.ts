@@ -31,7 +31,7 @@ import {
   cellAt, cellCentre, clampViewport, fitViewport, pairTransform, panBy, resizeViewport, spanCorners, toScreen,
   visibleFrames, visibleRange, zoomAt, type Viewport,
 } from '../similarity/triangleGeometry';
-import { overviewStep, targetStep } from '../similarity/tilePyramid';
+import { screenOverviewStep, targetStep } from '../similarity/tilePyramid';
 import { TileScheduler, type CachedTile } from '../similarity/tileScheduler';
 import { downloadBlob } from './download';
 import { overlayPoint, PLOT_MARGIN, spanPath } from './plotOverlay';
@@ -301,7 +301,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     clipRect.attr('x', MARGIN.left).attr('y', MARGIN.top).attr('width', w).attr('height', h);
     if (source) {
       vp = resizeViewport(vp, w, h, source.n);
-      const s = overviewStep(source.n, w, h, dpr);
+      const s = screenOverviewStep(source.n, w, h, dpr);
       if (s !== tiles.overviewStep) tiles.setOverview(s);
       emitView();
     } else {
@@ -629,7 +629,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     if (!next) { requestDraw(); updateReadout(); return; }
     overviewStart = performance.now();
     vp = fitViewport(next.n, vp.width, vp.height);
-    tiles.setOverview(overviewStep(next.n, vp.width, vp.height, dpr));
+    tiles.setOverview(screenOverviewStep(next.n, vp.width, vp.height, dpr));
     rebuildLut();
     emitView();
     if (next.kind === 'distance') {

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { tileShape, type TileRequest } from '../../src/similarity/tile';
 import type { TriangleSource, TileValues } from '../../src/similarity/source';
-import { allTiles, overviewStep, targetStep, tileRequest, visibleTiles, TILE } from '../../src/similarity/tilePyramid';
+import { allTiles, screenOverviewStep, targetStep, tileRequest, visibleTiles, TILE } from '../../src/similarity/tilePyramid';
 import { MAX_IN_FLIGHT, MAX_RUN, TileScheduler, type TileSchedulerOptions } from '../../src/similarity/tileScheduler';
 import { cellAt, fitViewport, panBy, zoomAt, type Viewport } from '../../src/similarity/triangleGeometry';
 
@@ -72,7 +72,7 @@ function setup(n: number, opts: TileSchedulerOptions = {}, honourAbort = true) {
     onError: (e) => state.errors.push(e),
   });
   tiles.setSource(src.source);
-  const ov = overviewStep(n, W, H, 1);
+  const ov = screenOverviewStep(n, W, H, 1);
   tiles.setOverview(ov);
   const view = (vp: Viewport) => { state.vp = vp; return tiles.schedule(vp, 1); };
   /** Answers every open request (and those they lead to) until nothing is on its way. */

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { allTiles, overviewStep, targetStep, tileRequest, visibleTiles, TILE } from '../../src/similarity/tilePyramid';
+import { allTiles, screenOverviewStep, targetStep, tileRequest, visibleTiles, TILE } from '../../src/similarity/tilePyramid';
 import { cellAt, fitViewport, zoomAt, zoomLimits } from '../../src/similarity/triangleGeometry';
 
 function rng(seed: number): () => number {
@@ -28,7 +28,7 @@ describe('tile scheduling', () => {
       const W = 640;
       const H = 320;
       const vp = zoomAt(fitViewport(n, W, H), 1 + r() * 200, r() * W, r() * H, n);
-      const step = targetStep(vp, 1, overviewStep(n, W, H, 1));
+      const step = targetStep(vp, 1, screenOverviewStep(n, W, H, 1));
       const tiles = visibleTiles(vp, n, step);
       const ids = new Set(tiles.map((t) => t.id));
       const span = TILE * step;
@@ -53,7 +53,7 @@ describe('tile scheduling', () => {
   it('starts with the tile at the middle of the view', () => {
     const n = 20000;
     const vp = zoomAt(fitViewport(n, 1000, 500), 30, 400, 450, n);
-    const step = targetStep(vp, 1, overviewStep(n, 1000, 500, 1));
+    const step = targetStep(vp, 1, screenOverviewStep(n, 1000, 500, 1));
     const tiles = visibleTiles(vp, n, step);
     const c = cellAt(vp, 500, 250, n)!;
     const first = tileRequest(tiles[0]!, n);
@@ -66,7 +66,7 @@ describe('tile scheduling', () => {
 
   it('computes at screen resolution: the overview has no fewer samples than pixels', () => {
     for (const [n, w, h, dpr] of [[5202, 1000, 500, 1], [5202, 760, 380, 2], [141, 760, 380, 1], [100000, 1200, 600, 1]] as const) {
-      const s = overviewStep(n, w, h, dpr);
+      const s = screenOverviewStep(n, w, h, dpr);
       const k = zoomLimits(n, w, h).kMin;
       expect(n / s).toBeGreaterThanOrEqual(Math.min(n, w * dpr) - 1e-9);
       expect(s === 1 || (n / (2 * s)) < w * dpr + 1e-9).toBe(true);
