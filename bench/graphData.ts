@@ -11,7 +11,7 @@ import { parseAmc } from '../src/mocap/amc';
 import { clipFromAmc } from '../src/mocap/clip';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../src/mocap/state';
 import { distanceTileReference } from '../src/similarity/reference';
-import { distanceMatrices } from '../src/similarity/kernelNode';
+import { distanceMatrices } from '../src/node/kernelNode';
 import { synthesize, type SynthParams, type SynthResult } from '../src/mocap/synth';
 
 export interface TrialMatrices {

@@ -9,7 +9,7 @@
  */
 import { figureMask, performancePose, type Performance } from '../src/camera/figure';
 import { centredGrid, gridSpecFor } from '../src/camera/grid';
-import { loadMasksKernelNode } from '../src/camera/masksKernelNode';
+import { loadMasksKernelNode } from '../src/node/masksKernelNode';
 import { maskOverlapTileReference, overlapRatio, packGrid, wordsPerMask } from '../src/camera/overlap';
 
 const G = 96;

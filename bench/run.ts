@@ -18,7 +18,7 @@ import { AmcParser, parseAmc } from '../src/mocap/amc';
 import { parseAsf } from '../src/mocap/asf';
 import { clipFromAmc } from '../src/mocap/clip';
 import { bodyState, mirrorState } from '../src/mocap/state';
-import { createSimilarityPoolNode, loadSimilarityKernelNodeSync } from '../src/similarity/kernelNode';
+import { createSimilarityPoolNode, loadSimilarityKernelNodeSync } from '../src/node/kernelNode';
 import type { SimilarityKernel } from '../src/similarity/kernel';
 import type { SimilarityPool } from '../src/similarity/pool';
 import { distanceTileReference } from '../src/similarity/reference';

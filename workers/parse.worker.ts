@@ -3,15 +3,15 @@
  * (the page queues them); progress goes out at most every 50 ms; every failure comes back as
  * file + line + problem.
  */
-/// <reference lib="webworker" />
 import { parseAsf, type AsfSkeleton } from '../src/mocap/asf';
 import { AmcParser, parseAmc } from '../src/mocap/amc';
 import { clipFromAmc } from '../src/mocap/clip';
 import { parseBvh } from '../src/mocap/bvh';
 import { InputError } from '../src/mocap/errors';
 import { synthesize, SYNTH_MOTIONS } from '../src/mocap/synth';
-import { prepareClip } from '../src/app/prepare';
-import { clipTransfers, type ParseReply, type ParseRequest } from '../src/app/clipData';
+import { clipTransfers } from '../src/mocap/parsedClip';
+import type { ParseReply, ParseRequest } from '../src/mocap/messages';
+import { prepareClip } from '../src/similarity/prepare';
 
 declare const self: DedicatedWorkerGlobalScope;
 

@@ -1,56 +1,51 @@
 /**
- * The page's side of the parse worker: one request at a time, progress to a callback, replies
- * as promises. A failed file rejects with an InputError (file, line, problem).
+ * The page's side of the parse worker, through the one worker client (docs/architecture.md §3):
+ * progress to a callback, replies as promises. A failed file rejects with an InputError (file,
+ * line, problem); so does a worker that cannot start or crashes, named after the worker.
  */
 import { InputError } from '../mocap/errors';
-import type { ParseReply, ParseRequest, ParsedClip } from './clipData';
+import type { ParseReply, ParseRequest } from '../mocap/messages';
+import type { ParsedClip } from '../mocap/parsedClip';
+import { WorkerClient, isAbortError, type Unnumbered, type WorkerLike } from '../lib/workerClient';
 
-type Pending = { resolve: (v: ParsedClip | { file: string; bones: number }) => void; reject: (e: Error) => void };
-type Without<T> = T extends unknown ? Omit<T, 'id'> : never;
+type ClipReply = Extract<ParseReply, { type: 'clip' }>;
+type SkeletonReply = Extract<ParseReply, { type: 'skeleton' }>;
+
+function parseWorker(): WorkerLike {
+  return new Worker(new URL('../../workers/parse.worker.ts', import.meta.url), { type: 'module', name: 'parse' });
+}
 
 export class ParseJobs {
-  private readonly worker: Worker;
-  private readonly pending = new Map<number, Pending>();
-  private nextId = 1;
+  private readonly client: WorkerClient<ParseRequest, ParseReply>;
 
-  constructor(private readonly onProgress: (file: string, fraction: number) => void) {
-    this.worker = new Worker(new URL('../../workers/parse.worker.ts', import.meta.url), { type: 'module', name: 'parse' });
-    this.worker.onmessage = (ev: MessageEvent<ParseReply>) => this.receive(ev.data);
-    this.worker.onerror = (ev) => {
-      // A worker that cannot even start (e.g. a failed import) fails every pending job.
-      const err = new InputError('parse worker', 0, ev.message || 'the parser could not start');
-      for (const p of this.pending.values()) p.reject(err);
-      this.pending.clear();
-    };
-  }
-
-  private receive(m: ParseReply): void {
-    const p = this.pending.get(m.id);
-    if (!p) return;
-    if (m.type === 'progress') { this.onProgress(m.file, m.fraction); return; }
-    this.pending.delete(m.id);
-    if (m.type === 'clip') p.resolve(m.clip);
-    else if (m.type === 'skeleton') p.resolve({ file: m.file, bones: m.bones });
-    else p.reject(new InputError(m.file, m.line, m.problem));
-  }
-
-  private send<T>(req: Without<ParseRequest>): Promise<T> {
-    const id = this.nextId++;
-    return new Promise<T>((resolve, reject) => {
-      this.pending.set(id, { resolve: resolve as Pending['resolve'], reject });
-      this.worker.postMessage({ ...req, id });
+  constructor(private readonly onProgress: (file: string, fraction: number) => void, createWorker: () => WorkerLike = parseWorker) {
+    this.client = new WorkerClient<ParseRequest, ParseReply>(createWorker, {
+      name: 'parse worker',
+      progress: (r) => r.type === 'progress',
+      failure: (r) => (r.type === 'error' ? new InputError(r.file, r.line, r.problem) : null),
     });
   }
 
-  clip(req: Without<Extract<ParseRequest, { type: 'amc' | 'bvh' | 'synth' }>>): Promise<ParsedClip> {
-    return this.send<ParsedClip>(req);
+  private async send<A extends ParseReply>(req: Unnumbered<ParseRequest>): Promise<A> {
+    try {
+      return await this.client.request<A>(req, { onProgress: (r) => { if (r.type === 'progress') this.onProgress(r.file, r.fraction); } });
+    } catch (err) {
+      if (err instanceof InputError || isAbortError(err)) throw err;
+      // The worker itself failed (it could not start, or crashed): every pending file says so.
+      throw new InputError('parse worker', 0, err instanceof Error ? err.message : String(err));
+    }
   }
 
-  skeleton(file: File): Promise<{ file: string; bones: number }> {
-    return this.send({ type: 'asf', file });
+  async clip(req: Unnumbered<Extract<ParseRequest, { type: 'amc' | 'bvh' | 'synth' }>>): Promise<ParsedClip> {
+    return (await this.send<ClipReply>(req)).clip;
+  }
+
+  async skeleton(file: File): Promise<{ file: string; bones: number }> {
+    const r = await this.send<SkeletonReply>({ type: 'asf', file });
+    return { file: r.file, bones: r.bones };
   }
 
   dispose(): void {
-    this.worker.terminate();
+    this.client.terminate();
   }
 }

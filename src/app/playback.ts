@@ -1,12 +1,13 @@
 /**
  * Playback at the clip's fps times the chosen rate, driven by animation frames: the cursor
  * advances by elapsed time (not by one frame per refresh), so a 120 fps clip plays in real
- * time on a 60 Hz screen and a slow frame does not slow the motion down. Loops at the end.
+ * time on a 60 Hz screen and a slow frame does not slow the motion down. Loops at the end,
+ * unless a span is being played (`playSpan`, e.g. a graph path's traversal): then it stops at
+ * the span's last frame.
  */
-import type { AppState, Store } from './store';
-import type { LoadedClip } from './clipData';
+import { currentClip, type AppStore } from './store';
 
-export function startPlayback(store: Store<AppState>, current: (s: AppState) => LoadedClip | null): void {
+export function startPlayback(store: AppStore): void {
   let raf = 0;
   let last = 0;
   let t = 0;
@@ -14,7 +15,7 @@ export function startPlayback(store: Store<AppState>, current: (s: AppState) => 
   const tick = (now: number) => {
     raf = 0;
     const s = store.state;
-    const clip = current(s);
+    const clip = currentClip(s);
     if (!s.playing || !clip) return;
     // Resynchronise when someone else moved the cursor.
     if (Math.floor(t) !== s.cursor) t = s.cursor;
@@ -33,5 +34,14 @@ export function startPlayback(store: Store<AppState>, current: (s: AppState) => 
       last = performance.now();
       raf = requestAnimationFrame(tick);
     }
+  });
+
+  // A played span ends at its last frame; pausing or moving the cursor away forgets it.
+  store.subscribe((s) => {
+    const span = s.playSpan;
+    if (!span) return;
+    // (The first playback tick can step back a frame or two: its clock starts a little late.)
+    if (!s.playing || s.cursor < span.from - 0.05 * (currentClip(s)?.fps ?? 120)) store.set({ playSpan: null });
+    else if (s.cursor >= span.to - 1) store.set({ playSpan: null, playing: false, cursor: span.to - 1 });
   });
 }

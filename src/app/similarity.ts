@@ -15,57 +15,46 @@ import { SimilarityPool, type TileResult } from '../similarity/pool';
 import { distanceTileReference } from '../similarity/reference';
 import { mirrorState } from '../mocap/state';
 import { tileShape, type TileRequest } from '../similarity/tile';
-import type { TriangleSource } from '../views/triangle';
-import type { LoadedClip } from './clipData';
+import type { TriangleSource } from '../similarity/source';
+import { abortError } from '../lib/workerClient';
+import type { PageClip } from './clipData';
 
 export type { TileResult } from '../similarity/pool';
 
 interface Job {
-  clip: LoadedClip;
+  clip: PageClip;
   req: TileRequest;
   signal?: AbortSignal;
   resolve: (r: TileResult) => void;
   reject: (e: unknown) => void;
 }
 
-function abortError(): Error {
-  return new DOMException('similarity request aborted', 'AbortError');
-}
+const aborted = () => abortError('similarity request aborted');
 
 let poolPromise: Promise<SimilarityPool | null> | null = null;
-let poolNote = '';
 
-/** The shared pool, started on first use; null when it could not start (see poolStatus). */
+/** The shared pool, started on first use; null when it could not start (tiles are then computed on the page). */
 export function getPool(): Promise<SimilarityPool | null> {
-  poolPromise ??= SimilarityPool.create().then(
-    (p) => { poolNote = p.shared ? `${p.size} workers, shared memory` : `${p.size} workers`; return p; },
-    (err: unknown) => {
-      poolNote = `WebAssembly workers unavailable (${err instanceof Error ? err.message : String(err)}): computing on the page`;
-      console.warn(poolNote);
-      return null;
-    },
-  );
+  poolPromise ??= SimilarityPool.create().catch((err: unknown) => {
+    console.warn(`WebAssembly workers unavailable (${err instanceof Error ? err.message : String(err)}): computing on the page`);
+    return null;
+  });
   return poolPromise;
-}
-
-/** How D is being computed, for the about line. */
-export function poolStatus(): string {
-  return poolNote;
 }
 
 const queue: Job[] = [];
 let running = false;
-let stateOf: LoadedClip | null = null;
-const mirrors = new WeakMap<LoadedClip, Float32Array>();
+let stateOf: PageClip | null = null;
+const mirrors = new WeakMap<PageClip, Float32Array>();
 
 /** D and D* of a rectangle of pairs of `clip` (row-major, tileShape(req)). */
-export function computeTile(clip: LoadedClip, req: TileRequest, opts: { signal?: AbortSignal; urgent?: boolean } = {}): Promise<TileResult> {
-  if (opts.signal?.aborted) return Promise.reject(abortError());
+export function computeTile(clip: PageClip, req: TileRequest, opts: { signal?: AbortSignal; urgent?: boolean } = {}): Promise<TileResult> {
+  if (opts.signal?.aborted) return Promise.reject(aborted());
   return new Promise<TileResult>((resolve, reject) => {
     const job: Job = { clip, req, signal: opts.signal, resolve, reject };
     opts.signal?.addEventListener('abort', () => {
       const k = queue.indexOf(job);
-      if (k >= 0) { queue.splice(k, 1); reject(abortError()); }
+      if (k >= 0) { queue.splice(k, 1); reject(aborted()); }
     }, { once: true });
     if (opts.urgent) queue.unshift(job); else queue.push(job);
     void pump();
@@ -78,7 +67,7 @@ async function pump(): Promise<void> {
   try {
     const pool = await getPool();
     for (let job = queue.shift(); job; job = queue.shift()) {
-      if (job.signal?.aborted) { job.reject(abortError()); continue; }
+      if (job.signal?.aborted) { job.reject(aborted()); continue; }
       try {
         job.resolve(pool ? await onPool(pool, job) : await onPage(job));
       } catch (err) {
@@ -112,7 +101,7 @@ async function onPage(job: Job): Promise<TileResult> {
   const step = job.req.step ?? 1;
   const rowsPerSlice = Math.max(1, Math.floor(20000 / Math.max(1, cols)));
   for (let r0 = 0; r0 < rows; r0 += rowsPerSlice) {
-    if (job.signal?.aborted) throw abortError();
+    if (job.signal?.aborted) throw aborted();
     const r1 = Math.min(rows, r0 + rowsPerSlice);
     const sub: TileRequest = { i0: job.req.i0 + r0 * step, i1: Math.min(job.req.i1, job.req.i0 + r1 * step), j0: job.req.j0, j1: job.req.j1, step };
     distanceTileReference(s.psi, mirror, s.weights, sub, D.subarray(r0 * cols, r1 * cols), Dstar.subarray(r0 * cols, r1 * cols));
@@ -122,7 +111,7 @@ async function onPage(job: Job): Promise<TileResult> {
 }
 
 /** The triangle's source for a clip: D and D* from the pool, β applied by the view. */
-export function clipSource(clip: LoadedClip): TriangleSource {
+export function clipSource(clip: PageClip): TriangleSource {
   return {
     n: clip.nFrames,
     fps: clip.fps,
@@ -134,7 +123,7 @@ export function clipSource(clip: LoadedClip): TriangleSource {
 }
 
 /** Forgets a removed clip's state (the pool keeps only one). */
-export function releaseClip(clip: LoadedClip): void {
+export function releaseClip(clip: PageClip): void {
   if (stateOf === clip) stateOf = null;
   mirrors.delete(clip);
 }

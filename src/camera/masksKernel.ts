@@ -1,6 +1,6 @@
 /**
  * Loader and driver of the WebAssembly mask-similarity kernel (workers/wasm/masks.ts), for
- * Node and the browser (no DOM, no fs: src/camera/masksKernelNode.ts reads the file in Node).
+ * Node and the browser (no DOM, no fs: src/node/masksKernelNode.ts reads the file in Node).
  *
  * The kernel's memory is also the session's store of body masks: frame f's packed mask ρ_f,
  * its mirror ρ*_f and its count live in one record, appended as frames arrive, so one new row

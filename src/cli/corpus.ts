@@ -8,7 +8,7 @@ import { availableParallelism } from 'node:os';
 import { extname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Worker } from 'node:worker_threads';
-import { prepareModuleWorker, startModuleWorker } from '../similarity/moduleWorker';
+import { prepareModuleWorker, startModuleWorker } from '../node/moduleWorker';
 import type { AnalyzeArgs } from './args';
 import { findTrials, shardOf, type CorpusTrial } from './corpusFiles';
 import { finishedFiles, OutputFile, type TrialRecord } from './corpusOutput';

@@ -4,7 +4,7 @@
  */
 import { readdirSync, statSync } from 'node:fs';
 import { basename, dirname, join, relative, sep } from 'node:path';
-import { belongsTo, fileKind, subjectOf } from '../app/pairing';
+import { belongsTo, fileKind, subjectOf } from '../mocap/pairing';
 
 export interface CorpusTrial {
   /** The take's name: the file name up to its first dot (`35_01`, `16_15` for 16_15.daz.bvh). */

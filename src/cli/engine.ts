@@ -8,7 +8,7 @@
  * some machines cost more than the arithmetic (docs/similarity-kernel.md §3).
  */
 import type { SimilarityKernel } from '../similarity/kernel';
-import { createSimilarityPoolNode, loadSimilarityKernelNodeSync, prefaultMemory } from '../similarity/kernelNode';
+import { createSimilarityPoolNode, loadSimilarityKernelNodeSync, prefaultMemory } from '../node/kernelNode';
 import { sharedSimilarityMemory, type SimilarityPool } from '../similarity/pool';
 import type { TileRequest } from '../similarity/tile';
 

@@ -28,6 +28,15 @@ export interface WorkerLike {
   terminate(): void;
 }
 
+/**
+ * The worker side of a protocol, independent of the worker API: a browser worker's `self` and
+ * Node's `parentPort` (adapted) both fit, and so does a test's in-thread pair.
+ */
+export interface HostPort<In, Out> {
+  post(message: Out, transfer?: Transferable[]): void;
+  listen(handler: (message: In) => void): void;
+}
+
 /** A request message before the client gives it its id. */
 export type Unnumbered<T> = T extends unknown ? Omit<T, 'id'> : never;
 
@@ -40,6 +49,18 @@ export interface WorkerClientOptions<Rep> {
   failure?: (reply: Rep) => Error | null;
   /** The message that tells the worker to stop request `id` (when its signal aborts). */
   cancel?: (id: number) => unknown;
+  /**
+   * Called once when the worker fails to start or crashes, after everything pending has been
+   * rejected. A client whose worker holds state it cannot rebuild (a loaded kernel) stops
+   * using it here; otherwise the next message starts a fresh worker.
+   */
+  onCrash?: (error: Error) => void;
+}
+
+/** A request on its way: its id (for a stream or a cancel message of the caller's own) and its answer. */
+export interface SentRequest<A> {
+  id: number;
+  reply: Promise<A>;
 }
 
 export interface RequestOptions<Rep> {
@@ -88,10 +109,19 @@ export class WorkerClient<Req, Rep extends { id?: number }> {
 
   /** Sends `message` with a fresh id; resolves with its answer, rejects with its failure. */
   request<A extends Rep = Rep>(message: Unnumbered<Req>, options: RequestOptions<Rep> = {}): Promise<A> {
+    return this.send<A>(message, options).reply;
+  }
+
+  /**
+   * As `request`, and also says which id the message got: for callers that tell the worker
+   * about the request later themselves (a cancel that must wait for the worker's answer, as the
+   * similarity pool's, which starts nothing new until every part has stopped).
+   */
+  send<A extends Rep = Rep>(message: Unnumbered<Req>, options: RequestOptions<Rep> = {}): SentRequest<A> {
     const { signal, transfer = [], onProgress } = options;
-    if (signal?.aborted) return Promise.reject(abortError());
     const id = this.nextId++;
-    return new Promise<A>((resolve, reject) => {
+    if (signal?.aborted) return { id, reply: Promise.reject(abortError()) };
+    const reply = new Promise<A>((resolve, reject) => {
       const p: Pending<Rep> = { resolve: resolve as (r: Rep) => void, reject, onProgress, signal };
       if (signal) {
         p.onAbort = () => {
@@ -110,6 +140,7 @@ export class WorkerClient<Req, Rep extends { id?: number }> {
         reject(e);
       }
     });
+    return { id, reply };
   }
 
   /** Sends a message that expects no answer (a stream's parts, a notice). */
@@ -140,7 +171,9 @@ export class WorkerClient<Req, Rep extends { id?: number }> {
       if (this.worker !== w) return;
       this.worker = null;
       w.terminate();
-      this.failAll(new Error(`the ${this.opts.name} failed: ${ev.message || 'it could not start'}`));
+      const err = new Error(`the ${this.opts.name} failed: ${ev.message || 'it could not start'}`);
+      this.failAll(err);
+      this.opts.onCrash?.(err);
     };
     w.addEventListener('error', crash);
     w.addEventListener('messageerror', () => crash({ message: 'a message could not be read' }));

@@ -7,12 +7,8 @@
  * 'cancel' (or a newer request queued behind) is seen within one chunk (~2 ms).
  */
 import { chunkRowsFor, instantiateFromModule, type PreparedTile, type SimilarityKernel } from './kernel';
+import type { HostPort } from '../lib/workerClient';
 import type { FromWorker, ToWorker } from './messages';
-
-export interface HostPort {
-  post(msg: FromWorker, transfer?: Transferable[]): void;
-  listen(handler: (msg: ToWorker) => void): void;
-}
 
 /** Compiles similarity.shared.wasm (shared = true) or similarity.wasm. */
 export type ModuleLoader = (shared: boolean) => Promise<WebAssembly.Module>;
@@ -31,7 +27,7 @@ function defaultYield(): Promise<void> {
   });
 }
 
-export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvents: () => Promise<void> = defaultYield): void {
+export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: ModuleLoader, yieldToEvents: () => Promise<void> = defaultYield): void {
   let kernel: SimilarityKernel | null = null;
   const cancelled = new Set<number>();
   // Everything but 'cancel' runs in arrival order, one at a time.
@@ -42,10 +38,10 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
     });
   };
 
-  const init = async (memory?: WebAssembly.Memory) => {
+  const init = async (id: number, memory?: WebAssembly.Memory) => {
     const module = await load(memory !== undefined);
     kernel = instantiateFromModule(module, memory);
-    port.post({ type: 'ready', heapBase: kernel.heapBase, shared: kernel.shared });
+    port.post({ type: 'ready', id, heapBase: kernel.heapBase, shared: kernel.shared });
   };
 
   const setState = (msg: Extract<ToWorker, { type: 'state' }>) => {
@@ -111,7 +107,7 @@ export function serveSimilarity(port: HostPort, load: ModuleLoader, yieldToEvent
 
   port.listen((msg) => {
     switch (msg.type) {
-      case 'init': enqueue(-1, () => init(msg.memory)); break;
+      case 'init': enqueue(msg.id, () => init(msg.id, msg.memory)); break;
       case 'state': enqueue(-1, () => setState(msg)); break;
       case 'tile': enqueue(msg.id, () => tile(msg)); break;
       case 'cancel': cancelled.add(msg.id); break;

@@ -46,7 +46,7 @@ const CHUNK_PAIRS = 1 << 18;
 /** Pairs per call when results are copied out: the chunk output then stays in L2. */
 const COPY_CHUNK_PAIRS = 1 << 16;
 
-const align64 = (n: number) => Math.ceil(n / 64) * 64;
+export const align64 = (n: number) => Math.ceil(n / 64) * 64;
 /** `diag` for whole rows: far left of any column. */
 const ALL_COLUMNS = -(2 ** 30);
 

@@ -1,7 +1,8 @@
 /**
  * Messages between the page (SimilarityPool) and the similarity workers. One module, used by
- * both sides, so a change of shape is a type error on both. Each tile part is named by the
- * job id; a worker handles its messages in order and one part at a time.
+ * both sides, so a change of shape is a type error on both (docs/architecture.md §3). Requests
+ * ('init', 'tile') carry an id that the pool's worker client gives them, per worker; a worker
+ * handles its messages in order and one part at a time.
  */
 import type { TileRequest } from './tile';
 
@@ -16,8 +17,8 @@ export interface SharedOut {
 }
 
 export type ToWorker =
-  /** Load the kernel. `memory` (shared) selects similarity.shared.wasm. */
-  | { type: 'init'; memory?: WebAssembly.Memory }
+  /** Load the kernel (answered by 'ready'). `memory` (shared) selects similarity.shared.wasm. */
+  | { type: 'init'; id: number; memory?: WebAssembly.Memory }
   /**
    * The body state. Shared memory: Ψ (f32) is already at `psiPtr`. Otherwise `psi` is a copy
    * for this worker.
@@ -30,15 +31,15 @@ export type ToWorker =
    * after each chunk, copy its rows into the lower triangle (SimilarityKernel.mirrorRows).
    */
   | { type: 'tile'; id: number; req: TileRequest; r0: number; r1: number; out?: SharedOut; reuse?: ArrayBuffer[]; mirror?: boolean }
-  /** Stop part `id` at the next chunk boundary (answered by 'cancelled' or its 'result'). */
+  /** Stop part `id` at the next chunk boundary (the part is answered by 'cancelled' or its 'result'). */
   | { type: 'cancel'; id: number };
 
 export type FromWorker =
-  | { type: 'ready'; heapBase: number; shared: boolean }
+  | { type: 'ready'; id: number; heapBase: number; shared: boolean }
   /** Rows of the part finished so far. */
   | { type: 'progress'; id: number; rows: number }
   /** The part is done; without a shared memory its D and D* travel here (transferred). */
   | { type: 'result'; id: number; r0: number; r1: number; D?: Float32Array; Dstar?: Float32Array }
   | { type: 'cancelled'; id: number }
-  /** `id` -1: not tied to a part (init or state failed). */
+  /** A failed request; `id` -1: not tied to one (a state that could not be set). */
   | { type: 'error'; id: number; message: string };

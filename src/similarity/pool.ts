@@ -9,20 +9,20 @@
  * docs/similarity-kernel.md §5).
  * Otherwise each worker keeps its own copy of Ψ and transfers its rows back. Outputs larger
  * than the window are computed in passes of rows, so the shared memory stays bounded.
+ *
+ * Each worker is talked to through its own WorkerClient (docs/architecture.md §3): 'init' and
+ * every part of a tile are requests; Ψ and cancels are posted. A cancelled part stays pending
+ * until its worker answers ('cancelled' or its 'result'), so nothing new starts while a
+ * worker is still busy with an old chunk.
  */
-import { kernelScratchBytes, planTerms } from './kernel';
+import { WorkerClient, abortError, type WorkerLike } from '../lib/workerClient';
+import { align64, kernelScratchBytes, planTerms } from './kernel';
 import type { FromWorker, SharedOut, ToWorker } from './messages';
 import { fillLowerFromUpper } from './symmetric';
 import { splitRows, tileShape, type TileRequest } from './tile';
 
 export type { TileRequest } from './tile';
-
-/** What the pool needs of a worker: the browser's Worker and an adapted worker_threads Worker fit. */
-export interface WorkerLike {
-  postMessage(message: unknown, transfer: Transferable[]): void;
-  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: any) => void): void;
-  terminate(): void;
-}
+export type { WorkerLike } from '../lib/workerClient';
 
 export interface SimilarityPoolOptions {
   /** Number of workers; default navigator.hardwareConcurrency. */
@@ -82,17 +82,7 @@ const PAGE = 65536;
 const MAX_PAGES = 16384; // the --maximumMemory of similarity.shared.wasm
 const DEFAULT_WINDOW_BYTES = 128 << 20;
 
-const align64 = (n: number) => Math.ceil(n / 64) * 64;
-
-function abortError(message: string): Error {
-  if (typeof DOMException === 'function') return new DOMException(message, 'AbortError');
-  const e = new Error(message);
-  e.name = 'AbortError';
-  return e;
-}
-
 interface Job {
-  id: number;
   req: TileRequest;
   rows: number;
   cols: number;
@@ -122,10 +112,14 @@ interface Part {
   r0: number;
   r1: number;
   rowsDone: number;
+  /** The id its worker client gave the part's request (what a cancel names). */
+  id: number;
 }
 
+type PartAnswer = Extract<FromWorker, { type: 'result' | 'cancelled' }>;
+
 interface Slot {
-  worker: WorkerLike;
+  client: WorkerClient<ToWorker, FromWorker>;
   part: Part | null;
   /** Transfer mode: the buffers of the worker's last result, handed back for reuse. */
   spare: ArrayBuffer[];
@@ -146,7 +140,7 @@ export function sharedSimilarityMemory(): WebAssembly.Memory {
 
 function defaultWorker(): WorkerLike {
   if (typeof Worker !== 'function') {
-    throw new Error('SimilarityPool: no Worker in this environment; in Node use createSimilarityPoolNode() from similarity/kernelNode');
+    throw new Error('SimilarityPool: no Worker in this environment; in Node use createSimilarityPoolNode() from src/node/kernelNode');
   }
   return new Worker(new URL('../../workers/similarity.worker.ts', import.meta.url), { type: 'module', name: 'similarity' });
 }
@@ -158,7 +152,6 @@ export class SimilarityPool {
   private readonly memory: WebAssembly.Memory | null;
   private readonly base: number;
   private readonly windowBytes: number;
-  private nextId = 1;
   private outstanding = 0;
   private current: Job | null = null;
   private pending: Job | null = null;
@@ -187,35 +180,25 @@ export class SimilarityPool {
     const ready: Array<Promise<number>> = [];
     try {
       for (let i = 0; i < n; i++) {
-        const worker = make();
-        const slot: Slot = { worker, part: null, spare: [] };
-        slots.push(slot);
-        ready.push(new Promise<number>((resolve, reject) => {
-          let started = false;
-          worker.addEventListener('message', (e: { data: FromWorker }) => {
-            const msg = e.data;
-            if (!started) {
-              if (msg.type === 'ready') { started = true; resolve(msg.heapBase); } else if (msg.type === 'error') reject(new Error(msg.message));
-              return;
-            }
-            pool?.onMessage(slot, msg);
-          });
-          worker.addEventListener('error', (e: { message?: string; error?: unknown }) => {
-            const err = new Error(`similarity worker failed: ${e?.message ?? (e?.error instanceof Error ? e.error.message : 'error')}`);
-            if (!started) reject(err);
-            else pool?.fail(err);
-          });
-          worker.addEventListener('messageerror', () => pool?.fail(new Error('similarity worker: a message could not be deserialised')));
-        }));
-        const init: ToWorker = memory ? { type: 'init', memory } : { type: 'init' };
-        worker.postMessage(init, []);
+        const client = new WorkerClient<ToWorker, FromWorker>(make, {
+          name: 'similarity worker',
+          progress: (r) => r.type === 'progress',
+          failure: (r) => (r.type === 'error' ? new Error(r.message) : null),
+          // A restarted worker would have no kernel and no state: the pool stops instead.
+          onCrash: (err) => pool?.fail(err),
+        });
+        // Failures tied to no request (a state that could not be set) stop the pool too.
+        client.onMessage((r) => { if (r.type === 'error') pool?.fail(new Error(r.message)); });
+        slots.push({ client, part: null, spare: [] });
+        const init: Omit<Extract<ToWorker, { type: 'init' }>, 'id'> = memory ? { type: 'init', memory } : { type: 'init' };
+        ready.push(client.request<Extract<FromWorker, { type: 'ready' }>>(init).then((r) => r.heapBase));
       }
       const bases = await Promise.all(ready);
       const base = align64(Math.max(PAGE, ...bases));
       pool = new SimilarityPool(slots, memory, base, Math.max(1 << 16, opts.sharedWindowBytes ?? DEFAULT_WINDOW_BYTES));
       return pool;
     } catch (e) {
-      for (const s of slots) s.worker.terminate();
+      for (const s of slots) s.client.terminate();
       throw e;
     }
   }
@@ -279,7 +262,7 @@ export class SimilarityPool {
     return new Promise<TileResult>((resolve, reject) => {
       const none = new Float32Array(0);
       const job: Job = {
-        id: this.nextId++, req: { i0: req.i0, i1: req.i1, j0: req.j0, j1: req.j1, step, upper: symmetric || req.upper === true }, rows, cols,
+        req: { i0: req.i0, i1: req.i1, j0: req.j0, j1: req.j1, step, upper: symmetric || req.upper === true }, rows, cols,
         D: inPlace ? none : out ? out.D.subarray(0, n) : new Float32Array(n),
         Dstar: inPlace ? none : out ? out.Dstar.subarray(0, n) : new Float32Array(n),
         resolve, reject, onProgress: opts.onProgress, signal: opts.signal, settled: false,
@@ -300,7 +283,7 @@ export class SimilarityPool {
     if (this.disposed) return;
     this.supersede('similarity pool disposed');
     this.disposed = true;
-    for (const s of this.slots) s.worker.terminate();
+    for (const s of this.slots) s.client.terminate();
   }
 
   private checkUsable(): void {
@@ -325,7 +308,7 @@ export class SimilarityPool {
     if (this.current === job) {
       this.current = null;
       for (const s of this.slots) {
-        if (s.part?.job === job) s.worker.postMessage({ type: 'cancel', id: job.id } satisfies ToWorker, []);
+        if (s.part?.job === job) s.client.post({ type: 'cancel', id: s.part.id });
       }
     }
     job.reject(err);
@@ -376,7 +359,7 @@ export class SimilarityPool {
       const msg: ToWorker = this.memory
         ? { type: 'state', nFrames: s.nFrames, twin: s.twin, weights: s.weights, psiPtr: this.base }
         : { type: 'state', nFrames: s.nFrames, twin: s.twin, weights: s.weights, psi: s.psi };
-      slot.worker.postMessage(msg, []);
+      slot.client.post(msg);
     }
     this.state = { nFrames: s.nFrames, nJoints: s.nJoints, psiEnd: align64(this.base + bytes) };
   }
@@ -417,24 +400,34 @@ export class SimilarityPool {
       const r1 = bounds[k + 1]!;
       if (r1 <= r0) continue;
       const slot = this.slots[k]!;
-      slot.part = { job, r0, r1, rowsDone: 0 };
+      const part: Part = { job, r0, r1, rowsDone: 0, id: 0 };
+      slot.part = part;
       let out: SharedOut | undefined;
       if (this.memory) {
         const at = (r0 - start) * cols * 4;
         out = { d: job.outD + at, s: job.outS + at, scratch: scratch0 + k * scratchBytes };
       }
-      let msg: ToWorker;
+      let msg: Omit<Extract<ToWorker, { type: 'tile' }>, 'id'>;
       let transfer: ArrayBuffer[] = [];
       // In place, one pass: each worker mirrors its rows into the lower triangle itself.
-      if (out) msg = { type: 'tile', id: job.id, req: job.req, r0, r1, out, mirror: job.symmetric && job.inPlace };
+      if (out) msg = { type: 'tile', req: job.req, r0, r1, out, mirror: job.symmetric && job.inPlace };
       else {
         transfer = slot.spare;
         slot.spare = [];
-        msg = { type: 'tile', id: job.id, req: job.req, r0, r1, reuse: transfer };
+        msg = { type: 'tile', req: job.req, r0, r1, reuse: transfer };
       }
       job.partsLeft++;
       this.outstanding++;
-      slot.worker.postMessage(msg, transfer);
+      const sent = slot.client.send<PartAnswer>(msg, {
+        transfer,
+        onProgress: (r) => {
+          if (r.type !== 'progress' || job.settled) return;
+          part.rowsDone = r.rows;
+          this.progress(job);
+        },
+      });
+      part.id = sent.id;
+      sent.reply.then((r) => this.partDone(slot, part, r), (e: unknown) => this.partDone(slot, part, null, e));
     }
   }
 
@@ -445,46 +438,25 @@ export class SimilarityPool {
     job.onProgress(Math.min(1, done / job.rows));
   }
 
-  private onMessage(slot: Slot, msg: FromWorker): void {
-    switch (msg.type) {
-      case 'progress': {
-        const part = slot.part;
-        if (part && part.job.id === msg.id && !part.job.settled) {
-          part.rowsDone = msg.rows;
-          this.progress(part.job);
-        }
-        return;
+  /** A part's worker is done with it: answered (`r`), or failed (`err`: its error, a crash, a stop). */
+  private partDone(slot: Slot, part: Part, r: PartAnswer | null, err?: unknown): void {
+    if (slot.part === part) slot.part = null;
+    this.outstanding--;
+    const job = part.job;
+    if (!r) {
+      if (!job.settled) this.abort(job, err);
+    } else if (r.type === 'result' && !job.settled) {
+      job.rowsFinished += part.r1 - part.r0;
+      if (r.D && r.Dstar) {
+        job.D.set(r.D, r.r0 * job.cols);
+        job.Dstar.set(r.Dstar, r.r0 * job.cols);
+        slot.spare = [r.D.buffer as ArrayBuffer, r.Dstar.buffer as ArrayBuffer];
       }
-      case 'result':
-      case 'cancelled':
-      case 'error': {
-        const part = slot.part;
-        if (!part || part.job.id !== msg.id) {
-          if (msg.type === 'error') this.fail(new Error(msg.message));
-          return;
-        }
-        slot.part = null;
-        this.outstanding--;
-        const job = part.job;
-        if (msg.type === 'error') {
-          if (!job.settled) this.abort(job, new Error(msg.message));
-        } else if (msg.type === 'result' && !job.settled) {
-          job.rowsFinished += part.r1 - part.r0;
-          if (msg.D && msg.Dstar) {
-            job.D.set(msg.D, msg.r0 * job.cols);
-            job.Dstar.set(msg.Dstar, msg.r0 * job.cols);
-            slot.spare = [msg.D.buffer as ArrayBuffer, msg.Dstar.buffer as ArrayBuffer];
-          }
-          job.partsLeft--;
-          if (job.partsLeft === 0) this.finishPass(job);
-          else this.progress(job);
-        }
-        this.pump();
-        return;
-      }
-      case 'ready':
-        return;
+      job.partsLeft--;
+      if (job.partsLeft === 0) this.finishPass(job);
+      else this.progress(job);
     }
+    this.pump();
   }
 
   private finishPass(job: Job): void {

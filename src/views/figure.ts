@@ -14,7 +14,7 @@ import {
   PerspectiveCamera, Quaternion, Scene, SphereGeometry, Vector2, Vector3, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { LoadedClip } from '../app/clipData';
+import type { PageClip } from '../app/clipData';
 import { registerProbe } from './inspect';
 
 export interface FigureOptions {
@@ -25,7 +25,7 @@ export interface FigureOptions {
 
 export interface StickFigure {
   readonly element: HTMLElement;
-  setClip(clip: LoadedClip | null): void;
+  setClip(clip: PageClip | null): void;
   setFrame(frame: number): void;
   /** A second pose drawn as a ghost, or null. */
   setGhost(frame: number | null): void;
@@ -138,7 +138,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   const ghostMat = new MeshLambertMaterial({ color: '#ffffff', transparent: true, opacity: 0.3, depthWrite: false });
   const mirrorMat = new MeshBasicMaterial({ color: '#7ee0c3', transparent: true, opacity: 0.28, depthWrite: false });
 
-  let clip: LoadedClip | null = null;
+  let clip: PageClip | null = null;
   let frame = 0;
   let ghostFrame: number | null = null;
   const opts: FigureOptions = { mirror: false, trail: true, follow: true };
@@ -324,7 +324,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
     root.dataset.renderMs = (performance.now() - t0).toFixed(2);
   }
 
-  function setClip(next: LoadedClip | null): void {
+  function setClip(next: PageClip | null): void {
     dropSkeleton(main); dropSkeleton(ghost); dropSkeleton(mirror);
     main = ghost = mirror = null;
     clip = next;

@@ -2,7 +2,7 @@
  * The side panels that choose what is shown: the loaded clips, and the gallery of synthetic
  * motions (the motifs of chapter 3.4, each with a line on how to read its picture).
  */
-import type { LoadedClip, SynthInfo } from '../app/clipData';
+import type { PageClip, SynthInfo } from '../app/clipData';
 
 export interface GalleryItem { name: string; title: string; motif: string; reading: string }
 
@@ -60,7 +60,7 @@ export function mountGallery(container: HTMLElement, items: readonly GalleryItem
 }
 
 export interface ClipList {
-  update(clips: readonly LoadedClip[], currentId: string | null): void;
+  update(clips: readonly PageClip[], currentId: string | null): void;
 }
 
 export function mountClipList(container: HTMLElement, on: { select(id: string): void; remove(id: string): void }): ClipList {

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { figureMask, performancePose, type Performance } from '../../src/camera/figure';
 import { centredGrid, gridSpecFor } from '../../src/camera/grid';
 import { bodyImageGraph, maskThresholds } from '../../src/camera/graph';
-import { loadMasksKernelNode } from '../../src/camera/masksKernelNode';
+import { loadMasksKernelNode } from '../../src/node/masksKernelNode';
 
 const W = 320;
 const H = 240;

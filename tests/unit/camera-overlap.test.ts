@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { figureMask, type FigurePose } from '../../src/camera/figure';
 import { bodyThumbnail, centredGrid, gridSpecFor, maskMoments, mirrorGrid } from '../../src/camera/grid';
 import { maskOverlap, maskOverlapTileReference, packGrid, unpackGrid, wordsPerMask } from '../../src/camera/overlap';
-import { loadMasksKernelNode } from '../../src/camera/masksKernelNode';
+import { loadMasksKernelNode } from '../../src/node/masksKernelNode';
 
 const W = 320;
 const H = 240;

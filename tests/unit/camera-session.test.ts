@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { backgroundImage, figureFrame, figureMask, performancePose, type Performance } from '../../src/camera/figure';
 import { centredGrid, gridSpecFor } from '../../src/camera/grid';
-import { loadMasksKernelNode } from '../../src/camera/masksKernelNode';
+import { loadMasksKernelNode } from '../../src/node/masksKernelNode';
 import { maskOverlapTileReference } from '../../src/camera/overlap';
 import { displayLut, frameToPixel, pixelToPair, rasterWindow } from '../../src/camera/raster';
 import { MaskSession } from '../../src/camera/session';

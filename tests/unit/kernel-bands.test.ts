@@ -16,7 +16,7 @@ import { createKernelEngine, createPoolEngine } from '../../src/cli/engine';
 import { writeRectNpy, writeSymmetricNpy } from '../../src/cli/npyWriter';
 import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
-import { createSimilarityPoolNode, loadSimilarityKernelNode, prefaultMemory } from '../../src/similarity/kernelNode';
+import { createSimilarityPoolNode, loadSimilarityKernelNode, prefaultMemory } from '../../src/node/kernelNode';
 import { sharedSimilarityMemory, type SimilarityPool } from '../../src/similarity/pool';
 import { fillLowerFromUpper } from '../../src/similarity/symmetric';
 import { firstUpperColumn, splitRows, tileShape, wantedCells, type TileRequest } from '../../src/similarity/tile';

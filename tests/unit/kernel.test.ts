@@ -11,7 +11,7 @@ import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState, mirrorState, selectFrames, type BodyState } from '../../src/mocap/state';
 import { instantiateSimilarityKernel, kernelScratchBytes, planTerms, type SimilarityKernel } from '../../src/similarity/kernel';
-import { createSimilarityPoolNode, distanceMatrices, loadSimilarityKernelNode } from '../../src/similarity/kernelNode';
+import { createSimilarityPoolNode, distanceMatrices, loadSimilarityKernelNode } from '../../src/node/kernelNode';
 import type { SimilarityPool } from '../../src/similarity/pool';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { tileShape, type TileRequest } from '../../src/similarity/tile';

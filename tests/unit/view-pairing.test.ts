@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { belongsTo, fileKind, planFiles, subjectOf } from '../../src/app/pairing';
+import { belongsTo, fileKind, planFiles, subjectOf } from '../../src/mocap/pairing';
 
 const f = (name: string) => ({ name });
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { prepareClip, speedTrack } from '../../src/app/prepare';
+import { prepareClip, speedTrack } from '../../src/similarity/prepare';
 import { synthesize } from '../../src/mocap/synth';
 import { parseAsf } from '../../src/mocap/asf';
 import { parseAmc } from '../../src/mocap/amc';

@@ -1,16 +1,17 @@
 /**
  * Node side of the similarity kernel (CLI, tests, bench): the same .wasm the browser loads,
- * read from workers/wasm/build next to this module's source tree.
+ * read from workers/wasm/build next to this module's source tree. Node only (src/node).
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { isMainThread, parentPort, Worker, workerData } from 'node:worker_threads';
-import { serveSimilarity } from './host';
+import type { WorkerLike } from '../lib/workerClient';
+import { serveSimilarity } from '../similarity/host';
+import { instantiateFromModule, type KernelState, type SimilarityKernel } from '../similarity/kernel';
+import { SimilarityPool } from '../similarity/pool';
+import { tileShape, type TileRequest } from '../similarity/tile';
 import { prepareModuleWorker, startModuleWorker } from './moduleWorker';
-import { instantiateFromModule, type KernelState, type SimilarityKernel } from './kernel';
-import { SimilarityPool, type WorkerLike } from './pool';
-import { tileShape, type TileRequest } from './tile';
 
 const WASM_DIR = new URL('../../workers/wasm/build/', import.meta.url);
 

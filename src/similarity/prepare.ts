@@ -5,10 +5,10 @@
 import type { Clip } from '../mocap/types';
 import { bodyState } from '../mocap/state';
 import { jointPositions } from '../mocap/kinematics';
-import { stateDistance } from '../similarity/reference';
-import type { ParsedClip } from './clipData';
+import type { ParsedClip } from '../mocap/parsedClip';
+import { stateDistance } from './reference';
 
-/** |dΨ/dt|_i = D(Ψ_i, Ψ_(i−1)) · fps (MATH.md §4); frame 0 takes frame 1's value. */
+/** |dΨ/dt|_i = D(Ψ_i, Ψ_(i−1)) · fps (docs/conventions.md, "Distances and similarities"); frame 0 takes frame 1's value. */
 export function speedTrack(psi: Float64Array | Float32Array, weights: Float64Array, nFrames: number, fps: number): Float32Array {
   const S = weights.length * 4;
   const out = new Float32Array(nFrames);

@@ -4,7 +4,7 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { masksKernelFromModule, type MasksKernel } from './masksKernel';
+import { masksKernelFromModule, type MasksKernel } from '../camera/masksKernel';
 
 let compiled: WebAssembly.Module | null = null;
 
