@@ -4,7 +4,7 @@ import { readdirSync, readFileSync, statSync, writeFileSync, existsSync } from '
 import { join, relative, resolve, sep } from 'node:path';
 
 // Cross-origin isolation lets the similarity workers share one WebAssembly.Memory
-// (STACK.md: ~10× faster than transferables). The app also works without it.
+// (docs/similarity-kernel.md §5: about 5× faster than transferring arrays). The app also works without it.
 const isolation = {
   'Cross-Origin-Opener-Policy': 'same-origin',
   'Cross-Origin-Embedder-Policy': 'require-corp',
@@ -59,7 +59,8 @@ export default defineConfig({
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 12_000,
-    // A small .wasm must stay a file, not a data: URL (STACK.md).
+    // A small .wasm must stay a file, not a data: URL: the workers fetch it and compile it
+    // streaming, which needs a response with the application/wasm type.
     assetsInlineLimit: (file: string) => (file.endsWith('.wasm') ? false : undefined),
   },
 });

@@ -1,4 +1,3 @@
-/// <reference lib="webworker" />
 /**
  * Browser worker hosting the similarity kernel (see src/similarity/host.ts). Started by
  * SimilarityPool; loads similarity.wasm, or similarity.shared.wasm when the page hands it a
@@ -9,7 +8,7 @@ import type { FromWorker, ToWorker } from '../src/similarity/messages';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 
-// Written literally so vite emits both files as assets (STACK.md: never inlined).
+// Written literally so vite emits both files as assets (never inlined: vite.config.ts).
 const OWN_URL = new URL('./wasm/build/similarity.wasm', import.meta.url);
 const SHARED_URL = new URL('./wasm/build/similarity.shared.wasm', import.meta.url);
 

@@ -4,34 +4,17 @@
  * reads off the full matrices; matrices already in hand (a camera's) are analysed without
  * touching the clip's session.
  */
-import { readFileSync } from 'node:fs';
 import { beforeAll, expect, it } from 'vitest';
 import type { PageClip } from '../../src/app/clipData';
-import { analysisStep, frameBase, GraphJob, type GraphJobUpdate, type GraphResult } from '../../src/app/graphJob';
+import { analysisStep, frameBase, type GraphJobUpdate, type GraphResult } from '../../src/app/graphJob';
 import { analyzeMotion, DEFAULT_THRESHOLDS, type GraphThresholds, type MotionInput } from '../../src/graph/index';
-import { serveGraph } from '../../src/graph/host';
 import { analysisInput } from '../../src/graph/input';
-import type { GraphReply, GraphRequest } from '../../src/graph/messages';
+import type { GraphRequest } from '../../src/graph/messages';
 import { isAbortError } from '../../src/lib/workerClient';
-import { parseAmc } from '../../src/mocap/amc';
-import { parseAsf } from '../../src/mocap/asf';
-import { clipFromAmc } from '../../src/mocap/clip';
-import { distanceMatrices, loadSimilarityKernelNodeSync } from '../../src/node/kernelNode';
-import { prepareClip } from '../../src/similarity/prepare';
+import { distanceMatrices } from '../../src/node/kernelNode';
 import { fillLowerFromUpper } from '../../src/similarity/symmetric';
-import type { TileRequest } from '../../src/similarity/tile';
-import { dataPath, describeData } from '../dataDir';
-import { InThreadWorker } from './inThreadWorker';
-
-type Worker = InThreadWorker<GraphRequest, GraphReply>;
-
-function loadClip(trial: string, subject: string): PageClip {
-  const asf = dataPath('cmu', 'asf', `${subject}.asf`);
-  const amc = dataPath('cmu', 'amc', `${trial}.amc`);
-  const sk = parseAsf(readFileSync(asf, 'utf8'), asf);
-  const clip = clipFromAmc(sk, parseAmc(readFileSync(amc, 'utf8'), sk, amc), trial);
-  return { ...prepareClip(clip, 'amc', `${trial}.amc`, [`${subject}.asf`, `${trial}.amc`]), id: trial };
-}
+import { describeData } from '../dataDir';
+import { inThreadGraphJob, loadPageClip } from './app-fixtures';
 
 /** The analysis as the command line makes it: full matrices at the analysis step, lower triangle mirrored from the upper. */
 function expectedAnalysis(clip: PageClip, thresholds: Partial<GraphThresholds>) {
@@ -44,25 +27,8 @@ function expectedAnalysis(clip: PageClip, thresholds: Partial<GraphThresholds>) 
 }
 
 function setUp() {
-  const kernel = loadSimilarityKernelNodeSync();
-  const workers: Worker[] = [];
   const updates: GraphJobUpdate[] = [];
-  let tiles = 0;
-  const job = new GraphJob((u) => updates.push(u), DEFAULT_THRESHOLDS, {
-    createWorker: () => { const w: Worker = new InThreadWorker(serveGraph); workers.push(w); return w; },
-    tiles: async (clip: PageClip, req: TileRequest, signal: AbortSignal) => {
-      tiles++;
-      if (signal.aborted) throw new DOMException('aborted', 'AbortError');
-      kernel.setState({ psi: clip.state.psi, twin: clip.state.twin, weights: clip.state.weights });
-      const rows = Math.ceil((req.i1 - req.i0) / req.step!);
-      const cols = Math.ceil((req.j1 - req.j0) / req.step!);
-      const D = new Float32Array(rows * cols);
-      const Dstar = new Float32Array(rows * cols);
-      kernel.tile(req, D, Dstar);
-      await new Promise((r) => setTimeout(r, 0));
-      return { D, Dstar };
-    },
-  });
+  const { job, workers, tileCount } = inThreadGraphJob((u) => updates.push(u));
   /** The first update of `kind` (or an error) from update number `seen` on (default: the ones still to come). */
   const next = (kind: GraphJobUpdate['kind'], seen = updates.length) => new Promise<GraphJobUpdate>((resolve) => {
     const poll = () => {
@@ -71,16 +37,16 @@ function setUp() {
     };
     poll();
   });
-  return { job, workers, updates, next, tileCount: () => tiles };
+  return { job, workers, updates, next, tileCount };
 }
 
 describeData('the graph job (graph worker in this thread, CMU walks)', () => {
   let clip: PageClip;
-  beforeAll(() => { clip = loadClip('07_03', '07'); });
+  beforeAll(() => { clip = loadPageClip('07_03', '07'); });
 
   it('streams a clip in bands and reads the same motion graph as the command line', async () => {
     // 01_01: 2751 frames at 120 fps, 1376 rows, more than one band.
-    const long = loadClip('01_01', '01');
+    const long = loadPageClip('01_01', '01');
     const { job, workers, next } = setUp();
     job.run(long);
     const u = await next('done');

@@ -110,4 +110,38 @@ describe('WorkerClient', () => {
     expect(isAbortError(await p.catch((e: unknown) => e))).toBe(true);
     expect(c.started).toBe(false);
   });
+
+  it('send says which id a request got, so the caller can name it in its own messages', async () => {
+    const workers: FakeWorker[] = [];
+    const c = client(workers);
+    const a = c.send<Extract<Rep, { type: 'answer' }>>({ type: 'square', x: 6 });
+    const b = c.send({ type: 'slow' });
+    expect(b.id).not.toBe(a.id);
+    expect((await a.reply).y).toBe(36);
+    expect((workers[0]!.sent[0]!.message as { id: number }).id).toBe(a.id);
+    // The caller's own cancel names it; the request stays pending until the worker answers.
+    c.post({ type: 'cancel', id: b.id });
+    expect(workers[0]!.sent.at(-1)!.message).toEqual({ type: 'cancel', id: b.id });
+    expect(c.pendingCount).toBe(1);
+    c.terminate();
+    expect(isAbortError(await b.reply.catch((e: unknown) => e))).toBe(true);
+  });
+
+  it('onCrash hears of a crash once, after what was pending has been rejected', async () => {
+    const workers: FakeWorker[] = [];
+    const heard: string[] = [];
+    const rejected: string[] = [];
+    const c = new WorkerClient<Req, Rep>(() => { const w = new FakeWorker(); workers.push(w); return w; }, {
+      name: 'kernel worker',
+      onCrash: (e) => heard.push(`${e.message} (${rejected.length} rejected)`),
+    });
+    const p = c.request({ type: 'slow' }).catch((e: Error) => { rejected.push(e.message); });
+    workers[0]!.emit('error', { message: 'wasm trap' });
+    await p;
+    expect(rejected).toEqual(['the kernel worker failed: wasm trap']);
+    // Rejections settle as microtasks: onCrash ran first, with the request already out of the map.
+    expect(heard).toEqual(['the kernel worker failed: wasm trap (0 rejected)']);
+    expect(c.pendingCount).toBe(0);
+    expect(c.started).toBe(false);
+  });
 });
