@@ -109,7 +109,6 @@ export function mountGraphSection(el: GraphSectionElements, store: AppStore, tri
       band.setCursor(s.cursor);
     }
   });
-  showStatus(store.state.graph);
 
   el.panel.querySelector('.graph-exports')!.addEventListener('click', (ev) => {
     const kind = (ev.target as HTMLElement).closest<HTMLButtonElement>('button[data-export]')?.dataset.export as GraphExportKind | undefined;

@@ -15,7 +15,7 @@ export class InThreadWorker<In, Out> implements WorkerLike {
   constructor(serve: (port: HostPort<In, Out>) => void) {
     serve({
       post: (m, transfer) => {
-        const data = structuredClone(m, { transfer: (transfer ?? []) as Transferable[] as never });
+        const data = structuredClone(m, { transfer: transfer ?? [] });
         setTimeout(() => { if (!this.terminated) this.emit('message', { data }); }, 0);
       },
       listen: (h) => { this.host = h; },
@@ -23,7 +23,7 @@ export class InThreadWorker<In, Out> implements WorkerLike {
   }
 
   postMessage(message: unknown, transfer: Transferable[]): void {
-    const data = structuredClone(message, { transfer: transfer as never }) as In;
+    const data = structuredClone(message, { transfer }) as In;
     setTimeout(() => {
       if (this.terminated) return;
       this.received.push(data);
