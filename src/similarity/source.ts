@@ -1,6 +1,6 @@
 /**
- * Where the Z/Z* plot's values come from: a source of tiles of D and D* (or of Z and Z*).
- * The page's similarity pool and the camera's session are sources; the plot only asks.
+ * Where a triangle plot's values come from, independent of the view that draws them: a clip's
+ * D and D* from the pool (src/app/similarity.ts), a camera recording's Z and Z*. The plot only asks.
  */
 import type { SourceKind } from './colour';
 import type { TileRequest } from './tile';

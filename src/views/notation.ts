@@ -4,7 +4,7 @@
  * words.
  */
 import type { Selection } from 'd3';
-import { OVERLINE } from '../graph/motionGraph';
+import { OVERLINE } from '../lib/constants';
 
 /** A motif label in words: 'anti-phase-cycle' → 'anti-phase cycle'. */
 export function motifWords(label: string): string {

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { backgroundImage, figureFrame, figureMask, performancePose, type Performance } from '../../src/camera/figure';
 import { centredGrid, gridSpecFor } from '../../src/camera/grid';
-import { loadMasksKernelNode } from '../../src/camera/masksKernelNode';
+import { loadMasksKernelNode } from '../../src/node/masksKernelNode';
 import { maskOverlapTileReference } from '../../src/camera/overlap';
 import { rasterWindow, windowCellAt } from '../../src/camera/raster';
 import { contrastLut } from '../../src/similarity/colour';
