@@ -1,5 +1,5 @@
 /**
- * Mask similarity throughput (Z and Z* together, MATH.md §6): the plain-TypeScript reference
+ * Mask similarity throughput (Z and Z* together, docs/camera.md §3): the plain-TypeScript reference
  * on G × G grids, a TypeScript popcount on the same bit-packed masks the kernel reads, and the
  * WebAssembly kernel (vector and scalar popcount), in one process on the same masks. Ratios
  * matter, not absolute numbers: the machine is shared. The last line is the kernel's speedup

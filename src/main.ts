@@ -48,7 +48,7 @@ const clipList = mountClipList($('#clips-host'), {
   remove: removeClip,
 });
 // The camera panel (chapter 4) draws its recordings through the same triangle view.
-const camera = mountCameraPanel($('#camera-panel'), { mountTriangle });
+const camera = mountCameraPanel($('#camera-panel'), { mountTriangle, analyseGraph: async (input, t) => (await import('./graph/index')).analyzeMotion(input, t) /* STAND-IN on the main thread: replace with (i, t, s) => graphJob.analyse(i, t, s) at merge */ });
 const gallery = mountGallery($('#gallery-host'), SYNTH_MOTIONS, (name) => void openDemo(name));
 $('#side-legend').innerHTML = `<span><i style="background:${SIDE_COLOURS.left}"></i>left</span>` +
   `<span><i style="background:${SIDE_COLOURS.right}"></i>right</span>` +

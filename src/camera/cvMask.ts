@@ -1,5 +1,5 @@
 /**
- * The body-mask pipeline of MATH.md §6 on opencv.js, for the vision worker. No DOM: the
+ * The body-mask pipeline (docs/camera.md §1) on opencv.js, for the vision worker. No DOM: the
  * opencv module is passed in (the worker loads it lazily; Node tests load the same package).
  * It must give the same mask as src/camera/image.ts's bodyMask, bit for bit (tested).
  *
@@ -121,7 +121,7 @@ export class CvMasker {
 
 /**
  * Waits for an opencv.js module object to finish initialising. Its `then()` returns the
- * module itself (STACK.md), so it must never be awaited or returned from an async function:
+ * module itself (docs/camera.md §8), so it must never be awaited or returned from an async function:
  * the result is wrapped as { cv }.
  */
 export function opencvReady(mod: Cv): Promise<{ cv: Cv }> {

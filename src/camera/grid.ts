@@ -1,8 +1,10 @@
 /**
- * From a full-resolution mask to the fixed grid the similarity is computed on (MATH.md §6):
- * the mask is shifted so its centroid is at the centre, then downsampled to G × G cells.
+ * From a full-resolution mask to the fixed grid the similarity is computed on
+ * (docs/camera.md §2): the mask is shifted so its centroid is at the centre, then downsampled
+ * to G × G cells.
  *
- * Conventions, chosen so the identities of §6 hold exactly on the grid, not just nearly:
+ * Conventions, chosen so the identities of docs/camera.md §3 hold exactly on the grid, not
+ * just nearly:
  * - Pixel (x, y) covers [x, x+1) × [y, y+1). The centroid is (Σx/A + ½, Σy/A + ½).
  * - The scale is fixed by the source size, never by the mask: a cell is c × c pixels with
  *   c = ceil(max(W, H) / G), so the body's size stays part of its image (orthographic camera,

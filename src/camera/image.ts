@@ -1,6 +1,6 @@
 /**
- * Body masks from video frames (MATH.md §6, thesis §4.2.1), plain TypeScript. This is the
- * reference for the opencv.js pipeline in the vision worker (src/camera/cvMask.ts) and the
+ * Body masks from video frames (docs/camera.md §1, thesis §4.2.1), plain TypeScript. This is
+ * the reference for the opencv.js pipeline in the vision worker (src/camera/cvMask.ts) and the
  * fallback when opencv.js is unavailable (Node, CLI). Masks are 0/1 bytes, row-major.
  *
  * The arithmetic copies OpenCV's where OpenCV defines it (luminance weights, Otsu's loop,
@@ -265,7 +265,7 @@ export interface MaskResult {
   threshold: number;
 }
 
-/** The whole §6 pipeline in plain TypeScript: difference, threshold, grow/shrink, largest part. */
+/** The whole mask pipeline (docs/camera.md §1) in plain TypeScript: difference, threshold, grow/shrink, largest part. */
 export function bodyMask(frame: Pixels, background: Pixels, width: number, height: number, params: MaskParams = DEFAULT_MASK_PARAMS): MaskResult {
   const n = width * height;
   const grey = differenceLuminance(frame, background, width, height, new Uint8Array(n));
@@ -274,19 +274,6 @@ export function bodyMask(frame: Pixels, background: Pixels, width: number, heigh
   growShrink(mask, width, height, params.grow);
   if (params.keepLargest) keepLargestComponent(mask, width, height);
   return { mask, threshold };
-}
-
-/** Body image Ĩ = I × ρ: the frame where the mask is set, transparent black elsewhere. */
-export function bodyImage(frame: Pixels, mask: Uint8Array, width: number, height: number, out = new Uint8ClampedArray(width * height * 4)): Uint8ClampedArray {
-  const n = width * height;
-  for (let p = 0, q = 0; p < n; p++, q += 4) {
-    if (mask[p]) {
-      out[q] = frame[q]!; out[q + 1] = frame[q + 1]!; out[q + 2] = frame[q + 2]!; out[q + 3] = 255;
-    } else {
-      out[q] = 0; out[q + 1] = 0; out[q + 2] = 0; out[q + 3] = 0;
-    }
-  }
-  return out;
 }
 
 /**

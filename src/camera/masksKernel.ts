@@ -151,7 +151,7 @@ export class MasksKernel {
     this.tile({ i0: i, i1: i + 1, j0, j1 }, outZ, outZs);
   }
 
-  /** Runs the kernel until V8 has optimised it (STACK.md: no tier-up inside a long call). */
+  /** Runs the kernel until V8 has optimised it: no tier-up inside a long call (docs/camera.md §3). */
   warmUp(rounds = 40): void {
     if (!this.g) this.configure(96);
     const saved = this.frames;
@@ -165,12 +165,6 @@ export class MasksKernel {
     for (let k = 0; k < rounds; k++) this.tile({ i0: saved, i1: saved + n, j0: saved, j1: saved + n }, z, zs);
     this.frames = keep;
   }
-}
-
-/** Instantiates the kernel from masks.wasm's bytes or compiled module. */
-export async function instantiateMasksKernel(source: BufferSource | WebAssembly.Module): Promise<MasksKernel> {
-  const module = source instanceof WebAssembly.Module ? source : await WebAssembly.compile(source);
-  return masksKernelFromModule(module);
 }
 
 export function masksKernelFromModule(module: WebAssembly.Module): MasksKernel {

@@ -1,7 +1,10 @@
 /**
- * Messages between the camera panel and workers/vision.worker.ts. Frames travel as
- * transferred ArrayBuffers; the worker hands each frame's buffer back with its result so the
- * page can reuse it.
+ * The vision worker's protocol (docs/camera.md §5): the page's VisionClient
+ * (src/camera/visionClient.ts) and the worker's VisionHost (src/camera/visionHost.ts) speak it
+ * through the project's worker client (src/lib/workerClient.ts). A request that expects an
+ * answer carries an `id` and its answer (or its 'error') the same `id`. Frames travel as
+ * transferred VideoFrames or RGBA ArrayBuffers; masks, overlays and thumbnails come back as
+ * transferred ArrayBuffers.
  */
 import type { MaskParams } from './image';
 
@@ -17,25 +20,55 @@ export interface VisionSettings {
   thumb: number;
 }
 
+/** One frame to mask: RGBA bytes, or a VideoFrame the worker converts itself (off the page's thread). */
+export interface FrameToMask {
+  /** Seconds (the frame's media time, or since the camera started). */
+  time: number;
+  /** The size to process at. */
+  width: number;
+  height: number;
+  data?: ArrayBuffer;
+  frame?: VideoFrame;
+}
+
 export type VisionRequest =
-  | { type: 'init'; engine: VisionEngine }
+  /** Answered by 'ready' once the engine runs (opencv.js loads in the background). */
+  | { type: 'init'; id: number; engine: VisionEngine }
   | { type: 'settings'; settings: VisionSettings }
   /**
    * Frames of the background I0, sent as they are taken (a camera stalls when the page holds
    * on to many VideoFrames, and the worker is blocked while opencv.js loads): RGBA bytes, or
    * VideoFrames. `first` starts a new background; with `last` the worker takes the per-pixel
-   * median of all frames since `first`.
+   * median of all frames since `first` and answers (only the last part carries an id).
    */
-  | { type: 'background'; width: number; height: number; frames: (ArrayBuffer | VideoFrame)[]; first: boolean; last: boolean }
-  /**
-   * One frame to mask: RGBA bytes, or a VideoFrame the worker converts itself (keeps the
-   * colour conversion off the page's thread). width × height is the size to process at.
-   */
-  | { type: 'frame'; seq: number; time: number; width: number; height: number; data?: ArrayBuffer; frame?: VideoFrame };
+  | { type: 'background'; id?: number; width: number; height: number; frames: (ArrayBuffer | VideoFrame)[]; first: boolean; last: boolean }
+  /** Answered by 'mask'. */
+  | ({ type: 'frame'; id: number } & FrameToMask);
+
+export interface ReadyReply {
+  type: 'ready';
+  id: number;
+  engine: VisionEngine;
+  loadMs: number;
+  /** Why opencv.js was not used, when it was asked for. */
+  fallbackReason?: string;
+}
+
+export interface BackgroundReply {
+  type: 'background';
+  id: number;
+  width: number;
+  height: number;
+  /** Frames the median was taken over. */
+  frames: number;
+  /** 99.5th percentile of |I − I0| over the background frames, and the automatic threshold floor from it. */
+  noise: number;
+  floor: number;
+}
 
 export interface MaskReply {
   type: 'mask';
-  seq: number;
+  id: number;
   time: number;
   width: number;
   height: number;
@@ -60,7 +93,8 @@ export interface MaskReply {
 }
 
 export type VisionReply =
-  | { type: 'ready'; engine: VisionEngine; loadMs: number; fallbackReason?: string }
-  | { type: 'background'; width: number; height: number; frames: number; noise: number; floor: number }
+  | ReadyReply
+  | BackgroundReply
   | MaskReply
-  | { type: 'error'; seq?: number; message: string };
+  /** A failed request (with its id), or a problem with a message that expects no answer. */
+  | { type: 'error'; id?: number; message: string };

@@ -1,6 +1,6 @@
 /**
- * Z and Z* of body masks (MATH.md §6, thesis §4.2.2), plain TypeScript: the reference the
- * WebAssembly kernel (workers/wasm/masks.ts) must equal exactly.
+ * Z and Z* of body masks (docs/camera.md §3, thesis §4.2.2), plain TypeScript: the reference
+ * the WebAssembly kernel (workers/wasm/masks.ts) must equal exactly.
  *
  *   Z_ij  = Σ ρ_i(x, y) ρ_j(x, y)  / sqrt(Σ ρ_i · Σ ρ_j)
  *   Z*_ij = Σ ρ_i(x, y) ρ_j(−x, y) / sqrt(Σ ρ_i · Σ ρ_j)

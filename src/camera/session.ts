@@ -1,7 +1,8 @@
 /**
- * A recording session of body masks and its Z/Z* plot, pure (no DOM): the camera panel feeds
- * it one mask per frame; it keeps every mask (in the kernel's memory), the per-frame
- * measurements and thumbnails, and the rolling window of Z/Z* the live plot draws.
+ * A recording session of body masks and its Z/Z* plot (docs/camera.md §4), pure (no DOM):
+ * the camera pipeline feeds it one mask per frame; it keeps every mask (in the kernel's
+ * memory), the per-frame measurements and thumbnails, and the rolling window of Z/Z* the live
+ * plot draws.
  *
  * Incremental by construction: appending frame f computes one row, Z_fj and Z*_fj for the
  * j in the window before it, with one kernel call. Scrubbing back or changing the window
@@ -40,7 +41,6 @@ export class MaskSession {
   private ringEnd = -1;
   private rowZ: Float32Array;
   private rowZs: Float32Array;
-  private sourceSize = { width: 0, height: 0 };
 
   constructor(kernel: MasksKernel, opts: { grid?: number; window?: number; maxFrames?: number; maxThumbs?: number } = {}) {
     this.kernel = kernel;
@@ -59,7 +59,6 @@ export class MaskSession {
   get window(): number { return this.win; }
   get end(): number { return this.ringEnd; }
   get full(): boolean { return this.info.length >= this.maxFrames; }
-  get source(): { width: number; height: number } { return this.sourceSize; }
 
   /** Forgets all frames (a new source, or a new background). */
   reset(): void {
@@ -91,12 +90,11 @@ export class MaskSession {
    * Appends one frame's centred grid and returns its index; computes its row against the
    * rolling window (unless the ring is showing an earlier, scrubbed-to frame).
    */
-  append(grid: Uint8Array, info: FrameInfo, thumb?: { data: Uint8ClampedArray; size: number }, source?: { width: number; height: number }): number {
+  append(grid: Uint8Array, info: FrameInfo, thumb?: { data: Uint8ClampedArray; size: number }): number {
     if (this.full) throw new RangeError(`session: the recording is full (${this.maxFrames} frames); save it and start a new one`);
     const f = this.info.length;
     this.kernel.setFrameGrid(f, grid);
     this.info.push(info);
-    if (source) this.sourceSize = source;
     if (thumb) {
       this.thumbSide = thumb.size;
       this.thumbs.push(thumb.data);
@@ -175,15 +173,6 @@ export class MaskSession {
   /** Any tile of the whole recording (the full plot, exports), from the kernel. */
   tile(req: TileRequest, outZ: Float32Array, outZs: Float32Array): void {
     this.kernel.tile(req, outZ, outZs);
-  }
-
-  /** The whole N × N matrices Z and Z*. */
-  matrices(from = 0, to = this.info.length): { z: Float32Array; zStar: Float32Array; n: number } {
-    const n = Math.max(0, to - from);
-    const z = new Float32Array(n * n);
-    const zStar = new Float32Array(n * n);
-    if (n) this.kernel.tile({ i0: from, i1: to, j0: from, j1: to }, z, zStar);
-    return { z, zStar, n };
   }
 
   /** Frames per second of the recording so far (from the frame times). */

@@ -1,8 +1,9 @@
 /**
  * Every frame of a video file, in presentation order, at the pace of whoever reads them: a
  * file is analysed frame by frame, never sampled in real time, so the same file gives the same
- * body images however busy the machine is. The camera panel reads frames from here and sends
- * each one to the vision worker, waiting when the worker is behind.
+ * body images however busy the machine is (docs/camera.md §6). The camera pipeline's frame
+ * pump (src/camera/pump.ts) reads frames from here and sends each one to the vision worker,
+ * waiting when the worker is behind.
  *
  *   const v = await openVideoFrames(file, videoElement);
  *   for await (const { frame, index, time } of v.frames()) { …; frame.close() or transfer it }

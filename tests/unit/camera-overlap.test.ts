@@ -42,7 +42,7 @@ function randomMask(seed: number, w = W, h = H): Uint8Array {
   return m;
 }
 
-describe('centred grid (MATH.md §6)', () => {
+describe('centred grid (docs/camera.md §2)', () => {
   it('uses a cell size fixed by the source, not by the mask', () => {
     expect(gridSpecFor(640, 480, 96)).toEqual({ size: 96, cell: 7 });
     expect(gridSpecFor(320, 240, 96)).toEqual({ size: 96, cell: 4 });

@@ -66,9 +66,11 @@ describe('recording session', () => {
     // The new frame N is frame 10's mask again.
     expect(s.windowPair(N - 1, N)!.z).toBe(refZ[(N - 1) * N + 10]);
     expect(s.windowPair(N, N)!.z).toBe(1);
-    const m = s.matrices();
-    expect(m.n).toBe(N + 1);
-    expect(m.z[5 * (N + 1) + 7]).toBe(refZ[5 * N + 7]);
+    const n = s.length;
+    const z = new Float32Array(n * n), zs = new Float32Array(n * n);
+    s.tile({ i0: 0, i1: n, j0: 0, j1: n }, z, zs);
+    expect(n).toBe(N + 1);
+    expect(z[5 * n + 7]).toBe(refZ[5 * N + 7]);
   });
 
   it('keeps the masks: a recorded grid reads back as recorded', () => {
