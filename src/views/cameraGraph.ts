@@ -84,7 +84,8 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
     running = ctl;
     status.textContent = analysis ? 'Analysing again…' : 'Reading the plot…';
     try {
-      const a = await opts.analyse(inp, thresholds, ctl.signal);
+      // A copy each time: the job may transfer the matrices to the graph worker.
+      const a = await opts.analyse({ ...inp, D: inp.D.slice(), Dstar: inp.Dstar.slice() }, thresholds, ctl.signal);
       if (ctl.signal.aborted) return;
       show(a);
     } catch (e) {

@@ -77,6 +77,7 @@ function injectStyle(): void {
 .cam-scrub input { flex: 1; }
 .cam-stats { font-size: .85em; color: #888; font-variant-numeric: tabular-nums; }
 .cam-graph-status { margin: 0; }
+.cam-graph-view { max-width: 600px; }
 `;
   document.head.appendChild(s);
 }
