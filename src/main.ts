@@ -43,7 +43,11 @@ const clipList = mountClipList($('#clips-host'), {
   remove: (id) => loader.removeClip(id),
 });
 // The camera panel (chapter 4) draws its recordings through the same triangle view.
-const camera = mountCameraPanel($('#camera-panel'), { mountTriangle });
+const camera = mountCameraPanel($('#camera-panel'), {
+  mountTriangle,
+  // A recording's motion graph is analysed in the graph worker, beside (not instead of) the clip's.
+  analyseGraph: (input, thresholds, signal) => graph.job.analyse(input, thresholds, signal),
+});
 const gallery = mountGallery($('#gallery-host'), SYNTH_MOTIONS, (name) => void loader.openDemo(name));
 
 // ---- connections
