@@ -14,7 +14,7 @@ const SRC_DIR = join(ROOT, 'workers', 'wasm');
 const OUT_DIR = join(SRC_DIR, 'build');
 const SELF = fileURLToPath(import.meta.url);
 
-// STACK.md: SIMD is required for v128; the stub runtime and no abort import keep the module
+// docs/stack.md: SIMD is required for v128; the stub runtime and no abort import keep the module
 // free of a GC and of host imports, so the same file loads in Node and in the browser.
 const BASE_FLAGS = ['--enable', 'simd', '-O3', '--runtime', 'stub', '--noAssert', '--use', 'abort=', '--initialMemory', '1'];
 const SHARED_FLAGS = ['--enable', 'threads', '--importMemory', '--sharedMemory', '--maximumMemory', '16384'];

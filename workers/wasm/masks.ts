@@ -1,4 +1,4 @@
-// Mask similarity kernel (MATH.md §6): Z_ij = |ρ_i ∧ ρ_j| / sqrt(|ρ_i| |ρ_j|) and
+// Mask similarity kernel (docs/conventions.md §6): Z_ij = |ρ_i ∧ ρ_j| / sqrt(|ρ_i| |ρ_j|) and
 // Z*_ij = |ρ_i ∧ ρ*_j| / sqrt(|ρ_i| |ρ_j|) on bit-packed, centred body masks.
 //
 // Memory layout (managed by src/camera/masksKernel.ts): frame f's record sits at
