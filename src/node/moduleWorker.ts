@@ -12,7 +12,18 @@ import { readFile } from 'node:fs/promises';
 import { dirname, join } from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath, pathToFileURL } from 'node:url';
+import { setFlagsFromString } from 'node:v8';
 import { Worker } from 'node:worker_threads';
+
+/**
+ * Node 20 can abort the whole process (`NodePlatform::ForIsolate … Assertion failed`) when a
+ * worker's isolate is disposed while one of its JavaScript functions is still being optimised on
+ * a background thread: the compile job asks the platform for an isolate it no longer knows. It
+ * hit the command line's pool and the tests now and then, at the end of a run. Isolates made
+ * after this flag is set optimise on their own thread instead, so a worker that ends leaves no
+ * job behind. The hot loops are WebAssembly, whose compilation this flag does not touch.
+ */
+setFlagsFromString('--no-concurrent-recompilation');
 
 interface EsbuildLike {
   build(opts: Record<string, unknown>): Promise<{ outputFiles?: Array<{ text: string }> }>;
