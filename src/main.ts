@@ -11,6 +11,8 @@ import { getPool } from './app/similarity';
 import { createAppStore, currentClip } from './app/store';
 import { SYNTH_MOTIONS } from './mocap/synth';
 import { mountCameraPanel } from './views/cameraPanel';
+import { compareClips } from './app/compare';
+import { mountComparePanel } from './views/comparePanel';
 import { bindClipViews, bindFigureOptions } from './views/clipViews';
 import { bindFileOpening } from './views/fileDrop';
 import { mountFigure, SIDE_COLOURS } from './views/figure';
@@ -61,6 +63,7 @@ bindClipViews(store, { triangle, speed, figure, timeline, gallery, clipList }, a
 bindFigureOptions(document, figure, $('#side-legend'), SIDE_COLOURS);
 mountGraphSection({ panel: $('#graph-panel'), host: $('#graph-host'), status: $('[data-testid="graph-status"]') }, store, triangle, graph);
 bindMeasures(store, document.body);
+mountComparePanel($('#compare-panel'), store, { compare: (a, b, signal) => compareClips(a, b, { signal }) });
 bindFileOpening(window, { button: $('#open-button'), input: $<HTMLInputElement>('[data-testid="open-files"]'), overlay: $('#drop-overlay') }, {
   openFiles: (files) => void loader.openFiles(files),
   openVideo: (file) => void camera.openVideo(file),

@@ -21,8 +21,16 @@ import type { PageClip } from './clipData';
 
 export type { TileResult } from '../similarity/pool';
 
+/**
+ * Whatever holds a state the pool computes on: a clip, or two clips one after the other (a
+ * comparison, src/app/compare.ts). Requests are keyed by this object's identity.
+ */
+export interface TileStateOwner {
+  state: Pick<PageClip['state'], 'psi' | 'twin' | 'weights'>;
+}
+
 interface Job {
-  clip: PageClip;
+  clip: TileStateOwner;
   req: TileRequest;
   signal?: AbortSignal;
   resolve: (r: TileResult) => void;
@@ -44,11 +52,11 @@ export function getPool(): Promise<SimilarityPool | null> {
 
 const queue: Job[] = [];
 let running = false;
-let stateOf: PageClip | null = null;
-const mirrors = new WeakMap<PageClip, Float32Array>();
+let stateOf: TileStateOwner | null = null;
+const mirrors = new WeakMap<TileStateOwner, Float32Array>();
 
 /** D and D* of a rectangle of pairs of `clip` (row-major, tileShape(req)). */
-export function computeTile(clip: PageClip, req: TileRequest, opts: { signal?: AbortSignal; urgent?: boolean } = {}): Promise<TileResult> {
+export function computeTile(clip: TileStateOwner, req: TileRequest, opts: { signal?: AbortSignal; urgent?: boolean } = {}): Promise<TileResult> {
   if (opts.signal?.aborted) return Promise.reject(aborted());
   return new Promise<TileResult>((resolve, reject) => {
     const job: Job = { clip, req, signal: opts.signal, resolve, reject };
@@ -123,7 +131,7 @@ export function clipSource(clip: PageClip): TriangleSource {
 }
 
 /** Forgets a removed clip's state (the pool keeps only one). */
-export function releaseClip(clip: PageClip): void {
+export function releaseClip(clip: TileStateOwner): void {
   if (stateOf === clip) stateOf = null;
   mirrors.delete(clip);
 }

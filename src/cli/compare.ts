@@ -5,26 +5,14 @@
  */
 import { writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
-import { crossRequest, crossState } from '../similarity/cross';
-import { dynamicTimeWarp } from '../similarity/dtw';
+import { crossRequest, crossState, readCrossRectangle } from '../similarity/cross';
 import { rasterRectangle } from '../similarity/picture';
-import { angleOfDistance, autoThetaHalf, betaFromThetaHalf, median } from '../similarity/sensitivity';
 import type { AnalyzeArgs } from './args';
 import type { DistanceEngine } from './engine';
 import type { LoadedClip } from './loadInput';
 import { writeRectNpy } from './npyWriter';
 import { encodePng } from './png';
 import { OVERVIEW_MAX, usedState } from './trial';
-
-/** Pairs sampled for the median D of a large rectangle. */
-const MEDIAN_SAMPLES = 400_000;
-
-function sampledMedian(D: Float32Array): number {
-  const stride = Math.max(1, Math.floor(D.length / MEDIAN_SAMPLES));
-  const values: number[] = [];
-  for (let k = 0; k < D.length; k += stride) values.push(D[k]!);
-  return median(values);
-}
 
 export interface CompareInputs {
   a: LoadedClip;
@@ -49,14 +37,8 @@ export async function runCompare(args: AnalyzeArgs, inputs: CompareInputs, engin
   timings.similarity_ms = performance.now() - t;
 
   t = performance.now();
-  const path = dynamicTimeWarp(ov.D, ov.rows, ov.cols);
+  const { path, meanAngle, medianD, thetaHalf, beta, mirroredFraction } = readCrossRectangle(ov.D, ov.Dstar, ov.rows, ov.cols, args.thetaHalf);
   timings.dtw_ms = performance.now() - t;
-  const medianD = sampledMedian(ov.D);
-  const thetaHalf = args.thetaHalf ?? autoThetaHalf(medianD);
-  const beta = betaFromThetaHalf(thetaHalf);
-  // Where the path runs, how often D* is below D: a mirror-side performance scores near 1.
-  let mirrored = 0;
-  for (let k = 0; k < path.a.length; k++) if (ov.Dstar[path.b[k]! * ov.cols + path.a[k]!]! < ov.D[path.b[k]! * ov.cols + path.a[k]!]!) mirrored++;
 
   t = performance.now();
   if (args.png) {
@@ -68,9 +50,9 @@ export async function runCompare(args: AnalyzeArgs, inputs: CompareInputs, engin
   const warp = {
     cost: path.cost,
     meanCost: path.meanCost,
-    meanAngle: angleOfDistance(path.meanCost),
+    meanAngle,
     length: path.a.length,
-    mirroredFraction: mirrored / path.a.length,
+    mirroredFraction,
     /** [frame of A, frame of B] per step, file frame numbers. */
     path: Array.from(path.a, (a, k) => [frameA(a), frameB(path.b[k]!)]),
   };

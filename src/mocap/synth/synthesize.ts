@@ -24,12 +24,15 @@ function check(name: string, v: number | undefined, def: number, lo: number, hi:
  * ASF + AMC text of a named motion. Deterministic for a given seed; the seed only changes the
  * noise, never the ground truth in `meta.expected`.
  */
+/** The longest motion, seconds: a quarter hour, so a 100,000-frame clip at 120 fps can be made. */
+export const MAX_SYNTH_SECONDS = 900;
+
 export function synthesize(name: string, params: SynthParams = {}): SynthResult {
   const info = synthMotion(name);
   if (!info) throw new Error(`synthesize: unknown motion "${name}" (known: ${SYNTH_MOTION_NAMES.join(', ')})`);
   const period = check('period', params.period, info.defaultPeriod, 0.05, 60, true);
   const amp = check('amplitude', params.amplitude, 1, 0, 1.5);
-  const duration = check('duration', params.duration, info.defaultDuration, 0, 600, true);
+  const duration = check('duration', params.duration, info.defaultDuration, 0, MAX_SYNTH_SECONDS, true);
   const fps = check('fps', params.fps, 120, 0, 1000, true);
   const noise = check('noise', params.noise, 0.3, 0, 30);
   const seed = Math.floor(check('seed', params.seed, 1, -(2 ** 31), 2 ** 32));
