@@ -2,6 +2,7 @@
  * Headless Chromium for the e2e tests (the system /usr/bin/chromium, driven by playwright-core;
  * never a downloaded browser), with helpers to read the page back.
  */
+import { expect } from 'vitest';
 import { chromium, type BrowserContext, type Page } from 'playwright-core';
 import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -40,6 +41,21 @@ export async function openBrowser(viewport = { width: 1280, height: 720 }): Prom
       rmSync(dir, { recursive: true, force: true });
     },
   };
+}
+
+/** A browser on `url` with the demo shown (the page's first state), as most tests begin. */
+export async function openDemoPage(url: string, viewport = { width: 1280, height: 720 }): Promise<Session> {
+  const s = await openBrowser(viewport);
+  await s.page.goto(url);
+  await waitStatus(s.page, /^walking — .* ready$/, 60_000);
+  return s;
+}
+
+/** Ends a test file's session: nothing went wrong in the page, the browser is closed, `scratch` removed. */
+export async function closeSession(s: Session, scratch?: string): Promise<void> {
+  expect(s.problems).toEqual([]);
+  await s.close();
+  if (scratch) rmSync(scratch, { recursive: true, force: true });
 }
 
 export async function shot(page: Page, name: string): Promise<void> {

@@ -5,28 +5,22 @@
  * the diagonal), and the command line's --compare-amc on the same synthesised files.
  */
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { main as analyze } from '../../src/cli/analyze';
 import { synthesize } from '../../src/mocap/synth';
-import { openBrowser, shot, waitStatus, type Session } from './browser';
+import { closeSession, openDemoPage, shot, waitStatus, type Session } from './browser';
 
 const site = inject('site');
 let s: Session;
 const dir = mkdtempSync(join(tmpdir(), 'pp-compare-e2e-'));
 
 beforeAll(async () => {
-  s = await openBrowser({ width: 1440, height: 900 });
-  await s.page.goto(site.isolated);
-  await waitStatus(s.page, /^walking — .* ready$/, 60_000);
+  s = await openDemoPage(site.isolated, { width: 1440, height: 900 });
 });
 
-afterAll(async () => {
-  expect(s.problems).toEqual([]);
-  await s.close();
-  rmSync(dir, { recursive: true, force: true });
-});
+afterAll(() => closeSession(s, dir));
 
 async function compare(a: string, b: string): Promise<Record<string, string>> {
   await s.page.selectOption('[data-testid="compare-a"]', { label: a });

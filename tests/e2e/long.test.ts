@@ -5,11 +5,11 @@
  * asserted is memory, which does not depend on the machine's speed.
  */
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
-import { mkdtempSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { synthesize } from '../../src/mocap/synth';
-import { openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
+import { closeSession, openDemoPage, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { changedShare } from './pixels';
 
 const site = inject('site');
@@ -35,16 +35,10 @@ beforeAll(async () => {
   writeFileSync(files.asf, synth.asf);
   writeFileSync(files.amc, synth.amc);
   console.log(`[measure] synthesising ${FRAMES} frames of walking (${(statSync(files.amc).size / 1e6).toFixed(0)} MB AMC): ${Date.now() - t0} ms`);
-  s = await openBrowser({ width: 1280, height: 720 });
-  await s.page.goto(site.isolated);
-  await waitStatus(s.page, /^walking — .* ready$/, 60_000);
+  s = await openDemoPage(site.isolated, { width: 1280, height: 720 });
 });
 
-afterAll(async () => {
-  expect(s.problems).toEqual([]);
-  await s.close();
-  rmSync(dir, { recursive: true, force: true });
-});
+afterAll(() => closeSession(s, dir));
 
 it('loads a 100,000-frame clip, shows the whole overview, zooms to single frames, in under 1 GB', async () => {
   // Cross-origin isolation is what lets the page measure its own memory (and share the pool's).
