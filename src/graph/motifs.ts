@@ -156,20 +156,34 @@ export function familyMotifs(f: FamilyInput): Span[] {
   // 1. Per frame: reversals (a deep pass, or recurring ones), else a repeated path, else a
   // single reversal.
   const code = new Uint8Array(n);
+  // Frames of recurring reversals (or of a deep pass): the crosshatch itself.
+  const recurring = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
     // A shallow pass alone is no reversal: a walker passes as near symmetric (its hips swing
     // as sines, nearly time-symmetric); it is one between turns at A and A*.
-    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) c = Fam.Palindrome;
+    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) { c = Fam.Palindrome; recurring[i] = 1; }
     else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
     else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
   }
   // A single reversal beside recurring ones belongs to them (the crosshatch goes on to the
-  // clip's last turn), not to the cycle its parallel lines also show.
+  // clip's last turn), not to the cycle its parallel lines also show. Only beside recurring
+  // ones: a single reversal of a whole set of cycles (arm circles turned the other way) leaves
+  // each cycle a cycle.
   const turns = (i: number) => rev[i]! + deep[i]! >= 1;
-  for (let i = 1; i < n; i++) if (code[i] === Fam.Cycle && turns(i) && code[i - 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
-  for (let i = n - 2; i >= 0; i--) if (code[i] === Fam.Cycle && turns(i) && code[i + 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
+  const seeded = recurring.slice();
+  for (let i = 1; i < n; i++) {
+    if (!seeded[i - 1] || seeded[i]) continue;
+    if (code[i] === Fam.Cycle && turns(i)) code[i] = Fam.Palindrome;
+    if (code[i] === Fam.Palindrome) seeded[i] = 1;
+  }
+  const seededBack = recurring.slice();
+  for (let i = n - 2; i >= 0; i--) {
+    if (!seededBack[i + 1] || seededBack[i]) continue;
+    if (code[i] === Fam.Cycle && turns(i)) code[i] = Fam.Palindrome;
+    if (code[i] === Fam.Palindrome) seededBack[i] = 1;
+  }
   extendOverDwells(f, code);
   // 2. Reversals are anti-palindromic where turns at A and A* alternate with mirrored passes
   // through X̄ (the red and the cyan crosshatch 180° out of phase, thesis Fig. 66): a frame is,
