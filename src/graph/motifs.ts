@@ -105,6 +105,32 @@ const ANTI_PALINDROME_SHARE = 1 / 3;
 /** The turning points a frame's kind of reversal is judged from: two turns and two passes. */
 const NEAREST_TURNS = 3;
 
+/**
+ * The turning points of a run of reversals, split where the reversals pause: a gap between
+ * consecutive turning points over PAUSE times their median spacing ends one crosshatch and
+ * starts the next (one exercise, then another). Each group holds the frames up to the middle of
+ * the pause after it (`end`, inclusive; the last group has no end).
+ */
+function reversalGroups(tps: TurningPoint[]): { tps: TurningPoint[]; end: number }[] {
+  if (tps.length < 3) return [{ tps, end: Infinity }];
+  const gaps: number[] = [];
+  for (let k = 1; k < tps.length; k++) gaps.push(tps[k]!.t - tps[k - 1]!.t);
+  const limit = PAUSE * median(gaps)!;
+  const out: { tps: TurningPoint[]; end: number }[] = [];
+  let cur: TurningPoint[] = [tps[0]!];
+  for (let k = 1; k < tps.length; k++) {
+    if (gaps[k - 1]! > limit) {
+      out.push({ tps: cur, end: (tps[k - 1]!.t + tps[k]!.t) >> 1 });
+      cur = [];
+    }
+    cur.push(tps[k]!);
+  }
+  out.push({ tps: cur, end: Infinity });
+  return out;
+}
+/** A pause in the reversals: a gap over twice their median spacing. */
+const PAUSE = 2;
+
 /** Median of the finite values; undefined when there are none (no ridge, no period). */
 function median(values: number[]): number | undefined {
   const v = values.filter(Number.isFinite);
@@ -192,8 +218,10 @@ export function familyMotifs(f: FamilyInput): Span[] {
   // the stretches of clear passes are (the side kicks' turn).
   for (const r of runs(code, f.gap)) {
     if (r.code !== Fam.Palindrome) continue;
-    const tps = f.turning.filter((p) => p.t >= r.a && p.t <= r.b);
+    const all = f.turning.filter((p) => p.t >= r.a && p.t <= r.b);
+    const groups = reversalGroups(all);
     for (let i = r.a; i <= r.b; i++) {
+      const tps = groups.find((g) => i <= g.end)?.tps ?? all;
       const near = tps.slice().sort((x, y) => Math.abs(x.t - i) - Math.abs(y.t - i)).slice(0, NEAREST_TURNS);
       const share = near.length ? near.filter((p) => p.mirrored).length / near.length : 0;
       if (share >= ANTI_PALINDROME_SHARE || deep[i]! >= 1) code[i] = Fam.AntiPalindrome;
