@@ -10,7 +10,7 @@ import { resolveThresholds, type GraphThresholds } from './thresholds';
 import { distanceOfAngle } from '../similarity/sensitivity';
 import { stillnessSpans, symmetricFrames, turningPoints, type Matrices } from './signals';
 import { findRidges } from './ridges';
-import { brightness, familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
+import { brightness, extendOverReturns, familyMotifs, isFamily, mergeSpans, plainMotifs, PERIODIC, type Span } from './motifs';
 import { buildMotionGraph, type CycleAnchor } from './motionGraph';
 import { agreeWithGraph } from './agreement';
 import type { Classification, Motif, MotifLabel, MotionAnalysis, MotionGraph, Ridge } from './types';
@@ -164,7 +164,7 @@ export function readMotion(input: MotionInput, options?: Partial<GraphThresholds
   if (input.rootXZ && input.heading) addMoves(graph, input, offset);
   const graphSpans = graphMotifs(graph, m, offset, step);
   // The labels say what the graph says: a path run both ways is a palindrome's.
-  const agreed = agreeWithGraph(family, graph, n, (f) => Math.round((f - offset) / step), minRidge, tau);
+  const agreed = extendOverReturns(agreeWithGraph(family, graph, n, (f) => Math.round((f - offset) / step), minRidge, tau), m, clusterDist);
 
   const spans = [...agreed, ...plain, ...graphSpans].sort((a, b) => a.a - b.a || a.b - b.b || a.label.localeCompare(b.label));
   const motifs: Motif[] = spans.map((s) => {

@@ -290,6 +290,43 @@ function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
   }
 }
 
+/**
+ * A cycle or a run of reversals also covers the frames next to it whose pose it comes back to:
+ * the stance a drill starts from and returns to, the standing pose toe touches set out from.
+ * The path is at a state of the motif there (thesis 3.2: a state is where the path returns): a
+ * pose within the drift of a state's returns (RETURN_DRIFT, in distance) of a frame of the
+ * motif, after the path has left it, recurs. Frames another Z/Z* motif reads are left to it; a
+ * stance the motif never returns to (a ready stance before a drill) stays outside. Applied to
+ * the motifs once the graph is built: it adds frames to a motif, not states or paths.
+ */
+export function extendOverReturns(spans: Span[], m: Matrices, sameState: number): Span[] {
+  const { D, n } = m;
+  const tol = RETURN_DRIFT * sameState;
+  const covered = new Uint8Array(n);
+  for (const s of spans) if (isFamily(s.label)) covered.fill(1, Math.max(0, s.a), Math.min(n, s.b + 1));
+  return spans.map((s0) => {
+    if (!isFamily(s0.label)) return s0;
+    const s = { ...s0 };
+    // Does the motif come back to the pose of row i, once the path has left it? Scanned from
+    // the motif's end nearest to i, every row (the same forwards and backwards in time).
+    const recurs = (i: number) => {
+      const row = i * n;
+      let left = false;
+      const [from, to, dir] = i < s.a ? [s.a, s.b, 1] : [s.b, s.a, -1];
+      for (let u = from; dir > 0 ? u <= to : u >= to; u += dir) {
+        if (D[row + u]! > tol) left = true;
+        else if (left) return true;
+      }
+      return false;
+    };
+    while (s.a > 0 && !covered[s.a - 1] && recurs(s.a - 1)) covered[--s.a] = 1;
+    while (s.b < n - 1 && !covered[s.b + 1] && recurs(s.b + 1)) covered[++s.b] = 1;
+    return s;
+  });
+}
+/** A state's returns drift up to 1.5 × the cluster tolerance in angle (2.25 in distance). */
+const RETURN_DRIFT = 2.25;
+
 /** median_i M(i, i+k) over rows i in [a, b − k], at most ~200 rows. */
 function lagProfileAt(M: Float32Array, n: number, a: number, b: number, k: number, buf: number[]): number {
   buf.length = 0;
