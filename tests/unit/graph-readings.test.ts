@@ -41,7 +41,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
   '13_30 Jog 1933': 'the jog\'s passes drift apart into two symmetric states',
   '14_14 ArmCircle 2281': 'the circles change size and tempo (0.75–1.1 s) and turn round half-way: the chain of the cycle\'s returns breaks after one or two',
-  '14_20 ArmCircle 3685': 'the circles change size and tempo: the chain of the cycle\'s returns breaks after one or two',
 };
 /** Alone the first and last squat of 13_30 are cut by the segment's ends; in its trial the graph has the shape. */
 const SHAPE_IN_TRIAL_ONLY_OK = new Set(['13_30 Squat 1417']);

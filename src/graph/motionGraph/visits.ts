@@ -74,16 +74,19 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
       const j1 = Math.min(c.b, Math.max(lo, hi), n - 1);
       if (j1 <= j0) break;
       const M = mirrored ? Dstar : D;
+      // A plain cycle's state follows its drift (§4.5): each return is matched against the
+      // last one. An anti-phase cycle's visits are matched against the anchor.
+      const from = c.antiPhase ? seed : t * n;
       let best = -1;
       let bestV = Infinity;
       for (let j = j0; j <= j1; j++) {
-        const v = M[seed + j]!;
+        const v = M[from + j]!;
         if (v < bestV) { bestV = v; best = j; }
       }
       // A plain cycle's returns drift as a repeated turn's do (arm circles growing); an
       // anti-phase cycle's own returns stay tight, its mirror does the work.
       const returnTol = c.antiPhase ? g.clusterDist : DRIFT * g.clusterDist;
-      const ok = best >= 0 && (mirrored ? mirrorLike(bestV, D[seed + best]!, g.proximity) : bestV <= returnTol)
+      const ok = best >= 0 && (mirrored ? mirrorLike(bestV, D[from + best]!, g.proximity) : bestV <= returnTol)
         // A best match on the window's edge is the window (or the run) cutting a slope.
         && best !== j0 && best !== j1;
       // A missed visit ends the chain: stepping over it would join two paths into one.
