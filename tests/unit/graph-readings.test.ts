@@ -21,10 +21,10 @@ const key = (s: ReadingSegment) => `${s.trial} ${s.segment} ${s.from}`;
 
 /** The label is not the thesis's on these (alone or in the trial), and why. */
 const LABEL_NOT_YET: Record<string, string> = {
-  '13_31 Twist 1': 'one slow twist each way: the right twist is no mirror of the left (best D* 14–20°, the subject\'s own asymmetry), no mirrored line through the pass',
-  '13_31 ToeTouch1 985': 'two touches only, through a standing pose 15–28° off symmetric',
+  '13_31 Twist 1': 'one slow twist each way, each coming back another way than it went (anti-diagonal at the turn 0.56 of the departure, a reversal needs 0.3), and D* across the pass rising faster than the path departs: no red and no cyan line',
+  '13_31 ToeTouch1 985': 'the two touches mirror each other (D* 17°) but the ways down and up do not: D* across the standing pose rises with the departure, no mirrored line from the axis',
   '13_31 Twist 1393': 'a 1.8 s fragment of the twist, passes 11–12° off symmetric but no mirrored line',
-  '13_31 Jog 1609': 'the jog stops a third of the way into the annotated block, and its knee lift (15° from the pass) is no larger than the pass\'s own asymmetry (15°): walking in place reads the same',
+  '13_31 Jog 1609': 'the knee lifts are not retraced (anti-diagonal 1.3 times the departure and more) and the passes are shallow: walking in place reads the same; the subject slows to standing over the last 100 frames',
 };
 
 /** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
