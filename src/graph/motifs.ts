@@ -105,6 +105,32 @@ const ANTI_PALINDROME_SHARE = 1 / 3;
 /** The turning points a frame's kind of reversal is judged from: two turns and two passes. */
 const NEAREST_TURNS = 3;
 
+/**
+ * The turning points of a run of reversals, split where the reversals pause: a gap between
+ * consecutive turning points over PAUSE times their median spacing ends one crosshatch and
+ * starts the next (one exercise, then another). Each group holds the frames up to the middle of
+ * the pause after it (`end`, inclusive; the last group has no end).
+ */
+function reversalGroups(tps: TurningPoint[]): { tps: TurningPoint[]; end: number }[] {
+  if (tps.length < 3) return [{ tps, end: Infinity }];
+  const gaps: number[] = [];
+  for (let k = 1; k < tps.length; k++) gaps.push(tps[k]!.t - tps[k - 1]!.t);
+  const limit = PAUSE * median(gaps)!;
+  const out: { tps: TurningPoint[]; end: number }[] = [];
+  let cur: TurningPoint[] = [tps[0]!];
+  for (let k = 1; k < tps.length; k++) {
+    if (gaps[k - 1]! > limit) {
+      out.push({ tps: cur, end: (tps[k - 1]!.t + tps[k]!.t) >> 1 });
+      cur = [];
+    }
+    cur.push(tps[k]!);
+  }
+  out.push({ tps: cur, end: Infinity });
+  return out;
+}
+/** A pause in the reversals: a gap over twice their median spacing. */
+const PAUSE = 2;
+
 /** Median of the finite values; undefined when there are none (no ridge, no period). */
 function median(values: number[]): number | undefined {
   const v = values.filter(Number.isFinite);
@@ -156,20 +182,34 @@ export function familyMotifs(f: FamilyInput): Span[] {
   // 1. Per frame: reversals (a deep pass, or recurring ones), else a repeated path, else a
   // single reversal.
   const code = new Uint8Array(n);
+  // Frames of recurring reversals (or of a deep pass): the crosshatch itself.
+  const recurring = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
     // A shallow pass alone is no reversal: a walker passes as near symmetric (its hips swing
     // as sines, nearly time-symmetric); it is one between turns at A and A*.
-    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) c = Fam.Palindrome;
+    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) { c = Fam.Palindrome; recurring[i] = 1; }
     else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
     else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
   }
   // A single reversal beside recurring ones belongs to them (the crosshatch goes on to the
-  // clip's last turn), not to the cycle its parallel lines also show.
+  // clip's last turn), not to the cycle its parallel lines also show. Only beside recurring
+  // ones: a single reversal of a whole set of cycles (arm circles turned the other way) leaves
+  // each cycle a cycle.
   const turns = (i: number) => rev[i]! + deep[i]! >= 1;
-  for (let i = 1; i < n; i++) if (code[i] === Fam.Cycle && turns(i) && code[i - 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
-  for (let i = n - 2; i >= 0; i--) if (code[i] === Fam.Cycle && turns(i) && code[i + 1] === Fam.Palindrome) code[i] = Fam.Palindrome;
+  const seeded = recurring.slice();
+  for (let i = 1; i < n; i++) {
+    if (!seeded[i - 1] || seeded[i]) continue;
+    if (code[i] === Fam.Cycle && turns(i)) code[i] = Fam.Palindrome;
+    if (code[i] === Fam.Palindrome) seeded[i] = 1;
+  }
+  const seededBack = recurring.slice();
+  for (let i = n - 2; i >= 0; i--) {
+    if (!seededBack[i + 1] || seededBack[i]) continue;
+    if (code[i] === Fam.Cycle && turns(i)) code[i] = Fam.Palindrome;
+    if (code[i] === Fam.Palindrome) seededBack[i] = 1;
+  }
   extendOverDwells(f, code);
   // 2. Reversals are anti-palindromic where turns at A and A* alternate with mirrored passes
   // through X̄ (the red and the cyan crosshatch 180° out of phase, thesis Fig. 66): a frame is,
@@ -178,8 +218,10 @@ export function familyMotifs(f: FamilyInput): Span[] {
   // the stretches of clear passes are (the side kicks' turn).
   for (const r of runs(code, f.gap)) {
     if (r.code !== Fam.Palindrome) continue;
-    const tps = f.turning.filter((p) => p.t >= r.a && p.t <= r.b);
+    const all = f.turning.filter((p) => p.t >= r.a && p.t <= r.b);
+    const groups = reversalGroups(all);
     for (let i = r.a; i <= r.b; i++) {
+      const tps = groups.find((g) => i <= g.end)?.tps ?? all;
       const near = tps.slice().sort((x, y) => Math.abs(x.t - i) - Math.abs(y.t - i)).slice(0, NEAREST_TURNS);
       const share = near.length ? near.filter((p) => p.mirrored).length / near.length : 0;
       if (share >= ANTI_PALINDROME_SHARE || deep[i]! >= 1) code[i] = Fam.AntiPalindrome;
@@ -247,6 +289,43 @@ function extendOverDwells(f: FamilyInput, code: Uint8Array): void {
     for (let i = lo; i <= hi; i++) if (code[i] === Fam.None) code[i] = r.code;
   }
 }
+
+/**
+ * A cycle or a run of reversals also covers the frames next to it whose pose it comes back to:
+ * the stance a drill starts from and returns to, the standing pose toe touches set out from.
+ * The path is at a state of the motif there (thesis 3.2: a state is where the path returns): a
+ * pose within the drift of a state's returns (RETURN_DRIFT, in distance) of a frame of the
+ * motif, after the path has left it, recurs. Frames another Z/Z* motif reads are left to it; a
+ * stance the motif never returns to (a ready stance before a drill) stays outside. Applied to
+ * the motifs once the graph is built: it adds frames to a motif, not states or paths.
+ */
+export function extendOverReturns(spans: Span[], m: Matrices, sameState: number): Span[] {
+  const { D, n } = m;
+  const tol = RETURN_DRIFT * sameState;
+  const covered = new Uint8Array(n);
+  for (const s of spans) if (isFamily(s.label)) covered.fill(1, Math.max(0, s.a), Math.min(n, s.b + 1));
+  return spans.map((s0) => {
+    if (!isFamily(s0.label)) return s0;
+    const s = { ...s0 };
+    // Does the motif come back to the pose of row i, once the path has left it? Scanned from
+    // the motif's end nearest to i, every row (the same forwards and backwards in time).
+    const recurs = (i: number) => {
+      const row = i * n;
+      let left = false;
+      const [from, to, dir] = i < s.a ? [s.a, s.b, 1] : [s.b, s.a, -1];
+      for (let u = from; dir > 0 ? u <= to : u >= to; u += dir) {
+        if (D[row + u]! > tol) left = true;
+        else if (left) return true;
+      }
+      return false;
+    };
+    while (s.a > 0 && !covered[s.a - 1] && recurs(s.a - 1)) covered[--s.a] = 1;
+    while (s.b < n - 1 && !covered[s.b + 1] && recurs(s.b + 1)) covered[++s.b] = 1;
+    return s;
+  });
+}
+/** A state's returns drift up to 1.5 × the cluster tolerance in angle (2.25 in distance). */
+const RETURN_DRIFT = 2.25;
 
 /** median_i M(i, i+k) over rows i in [a, b − k], at most ~200 rows. */
 function lagProfileAt(M: Float32Array, n: number, a: number, b: number, k: number, buf: number[]): number {

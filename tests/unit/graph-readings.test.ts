@@ -21,10 +21,10 @@ const key = (s: ReadingSegment) => `${s.trial} ${s.segment} ${s.from}`;
 
 /** The label is not the thesis's on these (alone or in the trial), and why. */
 const LABEL_NOT_YET: Record<string, string> = {
-  '13_31 Twist 1': 'one slow twist each way: the right twist is no mirror of the left (best D* 14–20°, the subject\'s own asymmetry), no mirrored line through the pass',
-  '13_31 ToeTouch1 985': 'two touches only, through a standing pose 15–28° off symmetric',
+  '13_31 Twist 1': 'one slow twist each way, each coming back another way than it went (anti-diagonal at the turn 0.56 of the departure, a reversal needs 0.3), and D* across the pass rising faster than the path departs: no red and no cyan line',
+  '13_31 ToeTouch1 985': 'the two touches mirror each other (D* 17°) but the ways down and up do not: D* across the standing pose rises with the departure, no mirrored line from the axis',
   '13_31 Twist 1393': 'a 1.8 s fragment of the twist, passes 11–12° off symmetric but no mirrored line',
-  '13_31 Jog 1609': 'the jog stops a third of the way into the annotated block, and its knee lift (15° from the pass) is no larger than the pass\'s own asymmetry (15°): walking in place reads the same',
+  '13_31 Jog 1609': 'the knee lifts are not retraced (anti-diagonal 1.3 times the departure and more) and the passes are shallow: walking in place reads the same; the subject slows to standing over the last 100 frames',
 };
 
 /** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
@@ -41,7 +41,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
   '13_30 Jog 1933': 'the jog\'s passes drift apart into two symmetric states',
   '14_14 ArmCircle 2281': 'the circles change size and tempo (0.75–1.1 s) and turn round half-way: the chain of the cycle\'s returns breaks after one or two',
-  '14_20 ArmCircle 3685': 'the circles change size and tempo: the chain of the cycle\'s returns breaks after one or two',
 };
 /** Alone the first and last squat of 13_30 are cut by the segment's ends; in its trial the graph has the shape. */
 const SHAPE_IN_TRIAL_ONLY_OK = new Set(['13_30 Squat 1417']);
@@ -96,8 +95,8 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
     });
   }
 
-  // The figure `npm run readings` ends with; measured 82.0 % when this was written.
-  it('frame-weighted agreement over all segments, alone and in their trials, stays at 80 % or more', () => {
+  // The figure `npm run readings` ends with; measured 86.0 % when this was written.
+  it('frame-weighted agreement over all segments, alone and in their trials, stays at 85 % or more', () => {
     let agree = 0;
     let total = 0;
     for (const seg of fixture.segments) {
@@ -105,6 +104,6 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
       agree += alone.agreement * alone.frames + inTrial.agreement * inTrial.frames;
       total += alone.frames + inTrial.frames;
     }
-    expect(agree / total).toBeGreaterThanOrEqual(0.8);
+    expect(agree / total).toBeGreaterThanOrEqual(0.85);
   });
 });
