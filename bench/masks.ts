@@ -32,7 +32,7 @@ function time(fn: () => void, minMs = 400): number {
   fn();
   let reps = 0;
   const t0 = performance.now();
-  let t = t0;
+  let t: number;
   do { fn(); reps++; t = performance.now(); } while (t - t0 < minMs);
   return (t - t0) / reps;
 }

@@ -7,10 +7,7 @@
  * more than the image operations themselves.
  */
 import type { MaskParams } from './image';
-
-/* The slice of the opencv.js API used here, typed loosely (its bundled types are partial). */
-/* eslint-disable @typescript-eslint/no-explicit-any */
-export type Cv = any;
+import type { Mat, OpenCv, OpenCvLoading, Point, Scalar } from './opencvTypes';
 
 export interface CvMaskResult {
   /** 0/255 per pixel; a view into a reused Mat: copy it before the next call. */
@@ -21,21 +18,21 @@ export interface CvMaskResult {
 export class CvMasker {
   readonly width: number;
   readonly height: number;
-  private readonly cv: Cv;
-  private frame: any;
-  private background: any;
-  private diff: any;
-  private grey: any;
-  private mask: any;
-  private labels: any;
-  private stats: any;
-  private centroids: any;
-  private kernel: any;
-  private anchor: any;
-  private borderValue: any;
+  private readonly cv: OpenCv;
+  private readonly frame: Mat;
+  private readonly background: Mat;
+  private readonly diff: Mat;
+  private readonly grey: Mat;
+  private readonly mask: Mat;
+  private readonly labels: Mat;
+  private readonly stats: Mat;
+  private readonly centroids: Mat;
+  private readonly kernel: Mat;
+  private readonly anchor: Point;
+  private readonly borderValue: Scalar;
   private hasBackground = false;
 
-  constructor(cv: Cv, width: number, height: number) {
+  constructor(cv: OpenCv, width: number, height: number) {
     this.cv = cv;
     this.width = width;
     this.height = height;
@@ -71,7 +68,7 @@ export class CvMasker {
     this.frame.data.set(rgba);
     cv.absdiff(this.frame, this.background, this.diff);
     cv.cvtColor(this.diff, this.grey, cv.COLOR_RGBA2GRAY);
-    return this.grey.data as Uint8Array;
+    return this.grey.data;
   }
 
   process(rgba: ArrayLike<number>, params: MaskParams): CvMaskResult {
@@ -79,7 +76,7 @@ export class CvMasker {
     this.difference(rgba);
     let threshold: number;
     if (params.threshold === null) {
-      threshold = cv.threshold(this.grey, this.mask, 0, 255, cv.THRESH_BINARY | cv.THRESH_OTSU) as number;
+      threshold = cv.threshold(this.grey, this.mask, 0, 255, cv.THRESH_BINARY | cv.THRESH_OTSU);
       if (threshold < params.floor) {
         threshold = params.floor;
         cv.threshold(this.grey, this.mask, threshold, 255, cv.THRESH_BINARY);
@@ -92,17 +89,17 @@ export class CvMasker {
       cv.dilate(this.mask, this.mask, this.kernel, this.anchor, params.grow, cv.BORDER_CONSTANT, this.borderValue);
       cv.erode(this.mask, this.mask, this.kernel, this.anchor, params.grow, cv.BORDER_CONSTANT, this.borderValue);
     }
-    const data = this.mask.data as Uint8Array;
+    const data = this.mask.data;
     if (params.keepLargest) {
-      const n = cv.connectedComponentsWithStats(this.mask, this.labels, this.stats, this.centroids, 8, cv.CV_32S) as number;
-      const st = this.stats.data32S as Int32Array;
+      const n = cv.connectedComponentsWithStats(this.mask, this.labels, this.stats, this.centroids, 8, cv.CV_32S);
+      const st = this.stats.data32S;
       let best = 0;
       let bestArea = 0;
       for (let l = 1; l < n; l++) {
         const a = st[l * 5 + 4]!; // CC_STAT_AREA
         if (a > bestArea) { bestArea = a; best = l; }
       }
-      const lab = this.labels.data32S as Int32Array;
+      const lab = this.labels.data32S;
       for (let p = 0, e = this.width * this.height; p < e; p++) data[p] = best && lab[p] === best ? 255 : 0;
     }
     return { mask: data, threshold };
@@ -124,15 +121,29 @@ export class CvMasker {
  * module itself (docs/camera.md §8), so it must never be awaited or returned from an async function:
  * the result is wrapped as { cv }.
  */
-export function opencvReady(mod: Cv): Promise<{ cv: Cv }> {
+export function opencvReady(mod: unknown): Promise<{ cv: OpenCv }> {
   return new Promise((resolve, reject) => {
-    const m = mod && mod.default && !mod.Mat && typeof mod.default === 'object' ? mod.default : mod;
-    if (m && typeof m.Mat === 'function') { resolve({ cv: m }); return; }
+    const m = moduleObject(mod);
     if (!m) { reject(new Error('vision: opencv.js did not load')); return; }
-    const prev = m.onRuntimeInitialized;
-    m.onRuntimeInitialized = () => {
+    if (isReady(m)) { resolve({ cv: m }); return; }
+    const loading = m as OpenCvLoading;
+    const prev = loading.onRuntimeInitialized;
+    loading.onRuntimeInitialized = () => {
       if (typeof prev === 'function') prev();
-      resolve({ cv: m });
+      if (isReady(m)) resolve({ cv: m });
+      else reject(new Error('vision: opencv.js initialised without its Mat class'));
     };
   });
+}
+
+/** The module object itself, or its `default` when it came wrapped as a CommonJS namespace. */
+function moduleObject(mod: unknown): object | null {
+  if (!mod || (typeof mod !== 'object' && typeof mod !== 'function')) return null;
+  const inner: unknown = (mod as { default?: unknown }).default;
+  if (!isReady(mod) && inner && typeof inner === 'object') return inner;
+  return mod;
+}
+
+function isReady(m: object): m is OpenCv {
+  return typeof (m as { Mat?: unknown }).Mat === 'function';
 }

@@ -99,7 +99,7 @@ export function readMp4Video(bytes: Uint8Array, file: string): VideoTrack {
         let defFlags = trexFlags;
         if (hf & 0x8) { defDuration = u32(o); o += 4; }
         if (hf & 0x10) { defSize = u32(o); o += 4; }
-        if (hf & 0x20) { defFlags = u32(o); o += 4; }
+        if (hf & 0x20) defFlags = u32(o); // the last optional field of tfhd
         const tfdt = child(traf, 'tfdt');
         if (tfdt) nextDts = bytes[tfdt.dataStart] === 1 ? u32(tfdt.dataStart + 4) * 2 ** 32 + u32(tfdt.dataStart + 8) : u32(tfdt.dataStart + 4);
         let dataEnd = base;

@@ -135,7 +135,7 @@ async function seekFrames(file: File, video: HTMLVideoElement, reason: string): 
   } catch (e) {
     URL.revokeObjectURL(url);
     video.removeAttribute('src');
-    throw new Error(`${reason}; the browser cannot play it either (${(e as Error).message})`);
+    throw new Error(`${reason}; the browser cannot play it either (${(e as Error).message})`, { cause: e });
   }
   const duration = await knownDuration(video);
   const steps = Math.max(1, Math.floor(duration * SEEK_FPS + 1e-6));

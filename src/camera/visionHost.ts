@@ -11,9 +11,10 @@
  * is used instead. VideoFrames are converted with VideoFrame.copyTo or an OffscreenCanvas, so
  * only a worker (or page) can hand it those; RGBA buffers work anywhere.
  */
-import { CvMasker, opencvReady, type Cv } from './cvMask';
+import { CvMasker, opencvReady } from './cvMask';
 import { bodyThumbnail, centredGrid, gridSpecFor, maskMoments } from './grid';
 import { backgroundNoise, bodyMask, DEFAULT_MASK_PARAMS, medianBackground } from './image';
+import type { OpenCv } from './opencvTypes';
 import type { MaskReply, VisionEngine, VisionReply, VisionRequest, VisionSettings } from './messages';
 
 type Post = (reply: VisionReply, transfer?: Transferable[]) => void;
@@ -27,7 +28,7 @@ const DEFAULT_VISION_SETTINGS: Readonly<VisionSettings> = Object.freeze({ params
 
 export class VisionHost {
   private engine: VisionEngine = 'ts';
-  private cv: Cv | null = null;
+  private cv: OpenCv | null = null;
   private ready: Promise<void> | null = null;
   private masker: CvMasker | null = null;
   private background: Uint8ClampedArray | null = null;
@@ -78,7 +79,7 @@ export class VisionHost {
       return Promise.resolve();
     }
     // Never `await` the module itself: its then() returns itself and never settles (docs/camera.md §8).
-    return import('./opencvModule').then((m) => opencvReady(m.opencvModule() as Cv)).then(
+    return import('./opencvModule').then((m) => opencvReady(m.opencvModule())).then(
       (wrapped) => {
         this.cv = wrapped.cv;
         this.engine = 'opencv';

@@ -21,10 +21,21 @@
  * and tests' fake workers fit too.
  */
 
+/**
+ * What the client reads of a worker's events: a message's `data`, an error's `message` (the
+ * browser's MessageEvent and ErrorEvent fit, and so do plain objects from adapters and tests).
+ */
+export interface WorkerEventLike {
+  readonly data?: unknown;
+  readonly message?: string;
+  readonly error?: unknown;
+  preventDefault?(): void;
+}
+
 /** What the client needs of a worker: the browser's Worker and an adapted worker_threads Worker fit. */
 export interface WorkerLike {
   postMessage(message: unknown, transfer: Transferable[]): void;
-  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: any) => void): void;
+  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: WorkerEventLike) => void): void;
   terminate(): void;
 }
 
@@ -165,8 +176,8 @@ export class WorkerClient<Req, Rep extends { id?: number }> {
   private ensure(): WorkerLike {
     if (this.worker) return this.worker;
     const w = this.create();
-    w.addEventListener('message', (ev: { data: Rep }) => { if (this.worker === w) this.receive(ev.data); });
-    const crash = (ev: { message?: string; preventDefault?: () => void }) => {
+    w.addEventListener('message', (ev) => { if (this.worker === w) this.receive(ev.data as Rep); });
+    const crash = (ev: WorkerEventLike) => {
       ev.preventDefault?.();
       if (this.worker !== w) return;
       this.worker = null;

@@ -129,7 +129,6 @@ async function waitData(page: Page, key: string, test: (v: string) => boolean, t
   const src = test.toString();
   await page.waitForFunction(([k, f]) => {
     const v = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset[k];
-    // eslint-disable-next-line no-new-func
     return v !== undefined && (new Function(`return (${f})`)() as (v: string) => boolean)(v);
   }, [key, src] as const, { timeout, polling: 50 });
 }

@@ -74,7 +74,7 @@ function errorOf(fn: () => unknown): InputError {
     fn();
   } catch (e) {
     if (e instanceof InputError) return e;
-    throw new Error(`expected an InputError, got ${String(e)}`);
+    throw new Error(`expected an InputError, got ${String(e)}`, { cause: e });
   }
   throw new Error('expected an InputError, but parsing succeeded');
 }

@@ -3,7 +3,7 @@
  * WorkerLike that delivers messages a macrotask later and transfers what the page transfers
  * (structuredClone with the transfer list, so a sent buffer is detached as in a browser).
  */
-import type { WorkerLike } from '../../src/lib/workerClient';
+import type { WorkerLike, WorkerEventLike } from '../../src/lib/workerClient';
 import type { VisionReply, VisionRequest } from '../../src/camera/messages';
 import { VisionHost } from '../../src/camera/visionHost';
 import { backgroundImage, figureFrame, figureMask, performancePose, type Performance } from '../../src/camera/figure';
@@ -14,13 +14,13 @@ export class LoopbackVisionWorker implements WorkerLike {
   /** Every request the page sent, in order (after cloning). */
   readonly received: VisionRequest[] = [];
   terminated = false;
-  private readonly handlers: Record<string, ((e: any) => void)[]> = { message: [], error: [], messageerror: [] };
+  private readonly handlers: Record<string, ((e: WorkerEventLike) => void)[]> = { message: [], error: [], messageerror: [] };
   private readonly host = new VisionHost((reply: VisionReply, transfer: Transferable[] = []) => {
     const data = structuredClone(reply, { transfer: transfer as Transferable[] });
     setTimeout(() => { if (!this.terminated) this.emit('message', { data }); }, 0);
   });
 
-  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: any) => void): void {
+  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: WorkerEventLike) => void): void {
     this.handlers[type]!.push(listener);
   }
 
@@ -42,7 +42,7 @@ export class LoopbackVisionWorker implements WorkerLike {
     this.terminated = true;
   }
 
-  private emit(type: string, e: unknown): void {
+  private emit(type: string, e: WorkerEventLike): void {
     for (const h of this.handlers[type]!) h(e);
   }
 }

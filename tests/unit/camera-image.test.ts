@@ -1,6 +1,6 @@
 import { createRequire } from 'node:module';
 import { describe, expect, it } from 'vitest';
-import { CvMasker, opencvReady, type Cv } from '../../src/camera/cvMask';
+import { CvMasker, opencvReady } from '../../src/camera/cvMask';
 import { backgroundImage, figureFrame, figureMask, performancePose, type FigurePose } from '../../src/camera/figure';
 import { centroid, maskMoments } from '../../src/camera/grid';
 import {
@@ -153,7 +153,7 @@ describe('background model and body mask', () => {
 describe('opencv.js pipeline equals the TypeScript one', () => {
   it('gives the same mask and threshold bit for bit', async () => {
     const require = createRequire(import.meta.url);
-    const { cv } = await opencvReady(require('@techstark/opencv-js') as Cv);
+    const { cv } = await opencvReady(require('@techstark/opencv-js'));
     const bg = backgroundImage(W, H);
     const perf = { width: W, height: H, fps: 30, emptyFrames: 0, symmetricFrames: 30, oneArmFrames: 30 };
     const masker = new CvMasker(cv, W, H);

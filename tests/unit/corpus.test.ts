@@ -88,8 +88,11 @@ describe('pairing, shards and outputs', () => {
     t = 2000;
     bar.tick('35_02', 1000, 'bad');
     bar.finish();
-    expect(tty[0]).toMatch(/^\r\x1b\[K\[#+\.+\] 1\/4 eta 0:03 35_01$/);
-    expect(tty[1]).toMatch(/^\r\x1b\[K\[#+\.+\] 2\/4 1 error eta 0:02 35_02$/);
+    // Each redraw returns to the line's start and clears it (ANSI erase-in-line), then draws.
+    const redraw = '\r\x1b[K';
+    expect(tty[0]!.startsWith(redraw) && tty[1]!.startsWith(redraw)).toBe(true);
+    expect(tty[0]!.slice(redraw.length)).toMatch(/^\[#+\.+\] 1\/4 eta 0:03 35_01$/);
+    expect(tty[1]!.slice(redraw.length)).toMatch(/^\[#+\.+\] 2\/4 1 error eta 0:02 35_02$/);
     expect(tty[1]!.split('#').length - 1).toBeGreaterThan(tty[0]!.split('#').length - 1);
     expect(tty[2]).toBe('\n');
   });

@@ -3,13 +3,13 @@
  * port, messages cross as the browser would carry them (structured clone, one macrotask later,
  * transferred buffers detached on the sending side).
  */
-import type { HostPort, WorkerLike } from '../../src/lib/workerClient';
+import type { HostPort, WorkerLike, WorkerEventLike } from '../../src/lib/workerClient';
 
 export class InThreadWorker<In, Out> implements WorkerLike {
   terminated = false;
   /** Messages the page sent, in order (after cloning). */
   readonly received: In[] = [];
-  private readonly handlers: Record<'message' | 'error' | 'messageerror', ((e: any) => void)[]> = { message: [], error: [], messageerror: [] };
+  private readonly handlers: Record<'message' | 'error' | 'messageerror', ((e: WorkerEventLike) => void)[]> = { message: [], error: [], messageerror: [] };
   private host: ((m: In) => void) | null = null;
 
   constructor(serve: (port: HostPort<In, Out>) => void) {
@@ -31,7 +31,7 @@ export class InThreadWorker<In, Out> implements WorkerLike {
     }, 0);
   }
 
-  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: any) => void): void {
+  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: WorkerEventLike) => void): void {
     this.handlers[type].push(listener);
   }
 
@@ -44,7 +44,7 @@ export class InThreadWorker<In, Out> implements WorkerLike {
     this.terminated = true;
   }
 
-  private emit(type: 'message' | 'error', e: unknown): void {
+  private emit(type: 'message' | 'error', e: WorkerEventLike): void {
     for (const h of this.handlers[type]) h(e);
   }
 }

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { WorkerClient, isAbortError, type WorkerLike } from '../../src/lib/workerClient';
+import { WorkerClient, isAbortError, type WorkerLike, type WorkerEventLike } from '../../src/lib/workerClient';
 
 type Req = { type: 'square'; id: number; x: number } | { type: 'fail'; id: number } | { type: 'slow'; id: number } | { type: 'note'; text: string } | { type: 'cancel'; id: number };
 type Rep = { type: 'answer'; id: number; y: number } | { type: 'progress'; id: number; f: number } | { type: 'error'; id: number; problem: string } | { type: 'notice'; id?: undefined; text: string };
@@ -8,9 +8,9 @@ type Rep = { type: 'answer'; id: number; y: number } | { type: 'progress'; id: n
 class FakeWorker implements WorkerLike {
   readonly sent: { message: unknown; transfer: Transferable[] }[] = [];
   terminated = false;
-  private readonly handlers: Record<string, ((e: any) => void)[]> = { message: [], error: [], messageerror: [] };
-  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: any) => void): void { this.handlers[type]!.push(listener); }
-  emit(type: 'message' | 'error', e: unknown): void { for (const h of this.handlers[type]!) h(e); }
+  private readonly handlers: Record<string, ((e: WorkerEventLike) => void)[]> = { message: [], error: [], messageerror: [] };
+  addEventListener(type: 'message' | 'error' | 'messageerror', listener: (e: WorkerEventLike) => void): void { this.handlers[type]!.push(listener); }
+  emit(type: 'message' | 'error', e: WorkerEventLike): void { for (const h of this.handlers[type]!) h(e); }
   terminate(): void { this.terminated = true; }
   postMessage(message: unknown, transfer: Transferable[]): void {
     this.sent.push({ message, transfer });
