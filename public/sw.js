@@ -10,6 +10,14 @@
 const MANIFEST = self.__PRECACHE__ || { version: 'dev', files: [] };
 const CACHE = `pp-${MANIFEST.version}`;
 const SCOPE = new URL(self.registration.scope);
+/**
+ * How a request finds its cached response: by URL alone. Servers that answer CORS requests
+ * (vite preview, many CDNs) add `Vary: Origin`; the page's `crossorigin` script and stylesheet
+ * send an Origin header that the install requests did not, so a Vary-respecting lookup misses
+ * exactly those two files and the page stays blank offline. Built files have content hashes,
+ * so a query string never picks a different file either.
+ */
+const MATCH = { ignoreVary: true, ignoreSearch: true };
 
 self.addEventListener('install', (event) => {
   event.waitUntil((async () => {
@@ -48,7 +56,7 @@ self.addEventListener('fetch', (event) => {
         if (res.ok) (await caches.open(CACHE)).put(new URL('index.html', SCOPE).href, res.clone());
         return isolated(res);
       } catch {
-        const cached = await caches.match(new URL('index.html', SCOPE).href);
+        const cached = await caches.match(new URL('index.html', SCOPE).href, MATCH);
         return isolated(cached || new Response('offline', { status: 503 }));
       }
     })());
@@ -56,7 +64,7 @@ self.addEventListener('fetch', (event) => {
   }
   // Built files have content hashes: the cache first, the network for anything new (kept too).
   event.respondWith((async () => {
-    const cached = await caches.match(req, { ignoreSearch: true });
+    const cached = await caches.match(req.url, MATCH);
     if (cached) return isolated(cached);
     const res = await fetch(req);
     if (res.ok && url.pathname.startsWith(SCOPE.pathname)) (await caches.open(CACHE)).put(req, res.clone());

@@ -3,10 +3,13 @@
  * the cross-origin isolation headers (COOP/COEP), and answers 404 for unknown paths (unlike
  * `vite preview`, which would silently serve index.html).
  */
+import { spawn } from 'node:child_process';
 import { createServer, type Server } from 'node:http';
+import { createServer as createNetServer } from 'node:net';
 import { createReadStream, statSync } from 'node:fs';
 import { extname, join, normalize, resolve } from 'node:path';
 import type { AddressInfo } from 'node:net';
+import { PROJECT_ROOT } from '../dataDir';
 
 const TYPES: Record<string, string> = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
@@ -55,5 +58,47 @@ export async function serveStatic(dir: string, opts: { base?: string; isolation?
     url: `http://127.0.0.1:${port}${base}`,
     requests,
     close: () => new Promise<void>((ok) => { server.closeAllConnections(); server.close(() => ok()); }),
+  };
+}
+
+/** A free TCP port on the loopback interface. */
+async function freePort(): Promise<number> {
+  const srv = createNetServer();
+  await new Promise<void>((ok) => srv.listen(0, '127.0.0.1', ok));
+  const { port } = srv.address() as AddressInfo;
+  await new Promise<void>((ok) => srv.close(() => ok()));
+  return port;
+}
+
+/**
+ * `vite preview` of a built site (what `npm run preview` runs), in its own process on the
+ * loopback interface. Unlike serveStatic it answers CORS requests with `Vary: Origin`, and
+ * index.html for unknown paths.
+ */
+export async function servePreview(dist: string, timeoutMs = 60_000): Promise<{ url: string; close(): Promise<void> }> {
+  const port = await freePort();
+  const vite = join(PROJECT_ROOT, 'node_modules', 'vite', 'bin', 'vite.js');
+  const child = spawn(process.execPath, [vite, 'preview', '--outDir', dist, '--host', '127.0.0.1', '--port', String(port), '--strictPort'], {
+    cwd: PROJECT_ROOT, stdio: ['ignore', 'pipe', 'pipe'],
+  });
+  let out = '';
+  const url = `http://127.0.0.1:${port}/`;
+  await new Promise<void>((ok, fail) => {
+    const timer = setTimeout(() => fail(new Error(`vite preview did not start in ${timeoutMs} ms:\n${out}`)), timeoutMs);
+    const read = (b: Buffer) => {
+      out += b.toString();
+      if (out.includes(`:${port}`)) { clearTimeout(timer); ok(); }
+    };
+    child.stdout.on('data', read);
+    child.stderr.on('data', read);
+    child.on('exit', (code) => { clearTimeout(timer); fail(new Error(`vite preview exited (${code}):\n${out}`)); });
+  });
+  return {
+    url,
+    close: () => new Promise<void>((ok) => {
+      if (child.exitCode !== null) { ok(); return; }
+      child.once('exit', () => ok());
+      child.kill('SIGTERM');
+    }),
   };
 }

@@ -15,7 +15,8 @@ import { serveStatic } from './server';
 
 declare module 'vitest' {
   export interface ProvidedContext {
-    site: { isolated: string; plain: string };
+    /** The two servers' URLs, and the built site's folder (for servers a test starts itself). */
+    site: { isolated: string; plain: string; dist: string };
   }
 }
 
@@ -34,7 +35,7 @@ export default async function setup(project: TestProject): Promise<() => Promise
   }
   const isolated = await serveStatic(dist, { isolation: true });
   const plain = await serveStatic(dist, { base: '/some/sub/path/' });
-  project.provide('site', { isolated: isolated.url, plain: plain.url });
+  project.provide('site', { isolated: isolated.url, plain: plain.url, dist });
   return async () => {
     await isolated.close();
     await plain.close();
