@@ -8,6 +8,7 @@
  *   await loader.openFiles([...input.files]);   // ASF + AMCs, BVHs, in any order and batches
  *   await loader.openDemo('walking');
  */
+import { checkAmcHead } from '../mocap/amc';
 import { InputError } from '../mocap/errors';
 import { planFiles } from '../mocap/pairing';
 import type { ParsedClip } from '../mocap/parsedClip';
@@ -22,6 +23,9 @@ export interface ClipReader {
   clip(req: { type: 'amc'; asf: File; amc: File } | { type: 'bvh'; file: File } | { type: 'synth'; name: string }): Promise<ParsedClip>;
   skeleton(file: File): Promise<{ file: string; bones: number }>;
 }
+
+/** How much of an AMC waiting for its skeleton is read to check it (bytes). */
+const AMC_HEAD_BYTES = 64 * 1024;
 
 export class Loader {
   private readonly reader: ClipReader;
@@ -80,7 +84,10 @@ export class Loader {
     if (files.length === 0) return;
     performance.mark('pp:files-chosen');
     this.store.set({ loadStartedAt: this.now() });
-    const plan = planFiles(files, this.knownSkeletons, this.waitingAmcs);
+    let plan = planFiles(files, this.knownSkeletons, this.waitingAmcs);
+    const bad = await this.badHeads(plan.waiting.filter((f) => !this.waitingAmcs.includes(f)));
+    // Without them: a file that waited pairs with nothing, so the rest of the plan stays.
+    if (bad.size > 0) plan = planFiles(files.filter((f) => !bad.has(f)), this.knownSkeletons, this.waitingAmcs);
     this.knownSkeletons.push(...plan.skeletons);
     this.waitingAmcs = plan.waiting;
     this.store.set({ notes: plan.notes });
@@ -114,5 +121,23 @@ export class Loader {
       }
     }
     this.store.set({ reading: null });
+  }
+
+  /**
+   * AMCs that must wait for their skeleton, checked as far as they can be without one: an
+   * empty, binary or non-AMC file gets its own error at once instead of a request for a
+   * skeleton. Returns the bad ones (reported).
+   */
+  private async badHeads(amcs: readonly File[]): Promise<Set<File>> {
+    const bad = new Set<File>();
+    for (const amc of amcs) {
+      try {
+        checkAmcHead(amc.name, await amc.slice(0, AMC_HEAD_BYTES).text(), amc.size <= AMC_HEAD_BYTES);
+      } catch (err) {
+        bad.add(amc);
+        this.actions.report(err, amc.name);
+      }
+    }
+    return bad;
   }
 }

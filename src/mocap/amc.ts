@@ -19,6 +19,14 @@ export interface AmcMotion {
   angleUnit: 'deg' | 'rad';
 }
 
+/** The parser's words for what is wrong before any skeleton is needed (shared with checkAmcHead). */
+const EMPTY = 'the file is empty';
+const NO_FRAMES = 'no frames (a frame starts with a line holding its number)';
+const notFrameNumber = (token: string) => `expected a frame number or a bone line, got "${token}"`;
+const beforeAnyFrame = (name: string, sawHeader: boolean) => (sawHeader
+  ? `bone line "${name.slice(0, 40)}" before the first frame number`
+  : `"${name.slice(0, 40)}" before any frame: not an AMC file?`);
+
 export class AmcParser {
   private readonly sk: AsfSkeleton;
   private readonly file: string;
@@ -136,7 +144,7 @@ export class AmcParser {
         if (c < 48 || c > 57) break;
         n = n * 10 + (c - 48);
       }
-      if (i !== end) this.fail(this.lineNo, `expected a frame number or a bone line, got "${tokenAt(text, start)}"`);
+      if (i !== end) this.fail(this.lineNo, notFrameNumber(tokenAt(text, start)));
       this.endFrame(this.lineNo);
       if (this.nFrames > 0) {
         const prev = this.frameNumbers[this.nFrames - 1]!;
@@ -156,11 +164,7 @@ export class AmcParser {
     let i = start;
     while (i < end && text.charCodeAt(i) > 32) i++;
     const name = text.slice(start, i);
-    if (!this.inFrame) {
-      this.fail(this.lineNo, this.nFrames === 0 && !this.sawHeader
-        ? `"${name.slice(0, 40)}" before any frame: not an AMC file?`
-        : `bone line "${name.slice(0, 40)}" before the first frame number`);
-    }
+    if (!this.inFrame) this.fail(this.lineNo, beforeAnyFrame(name, this.nFrames > 0 || this.sawHeader));
     const b = this.sk.byName.get(name);
     if (b === undefined) this.fail(this.lineNo, `bone "${name.slice(0, 40)}" is not in the skeleton ${this.sk.file}`);
     const count = this.channelCount[b]!;
@@ -185,8 +189,8 @@ export class AmcParser {
       this.lineNo++;
       this.line(rest, 0, rest.length);
     }
-    if (!this.sawAnyContent) this.fail(0, 'the file is empty');
-    if (this.nFrames === 0) this.fail(this.lineNo, 'no frames (a frame starts with a line holding its number)');
+    if (!this.sawAnyContent) this.fail(0, EMPTY);
+    if (this.nFrames === 0) this.fail(this.lineNo, NO_FRAMES);
     this.endFrame(this.lineNo);
     const unit = this.angleUnit ?? this.sk.angleUnit;
     return {
@@ -208,4 +212,41 @@ export function parseAmc(text: string, sk: AsfSkeleton, file = 'motion.amc'): Am
   const p = new AmcParser(sk, file, text.length);
   p.push(text);
   return p.finish();
+}
+
+/**
+ * What an AMC's first characters show without its skeleton: an empty file, binary data, text
+ * that is not AMC before its first frame, and (when `head` is the whole file) no frames at all.
+ * Throws the InputError the parser would throw, at the same line; returns when the head reads
+ * as AMC so far (bone names and values need the skeleton, so the parser checks those). The page
+ * runs it on an AMC that waits for its skeleton, so a bad file is reported at once.
+ */
+export function checkAmcHead(file: string, head: string, whole: boolean): void {
+  if (head.length === 0 && !whole) return;
+  assertText(file, head);
+  let lineNo = 0;
+  let sawContent = false;
+  let sawHeader = false;
+  let start = 0;
+  // Without the whole file, the last line may be cut: only complete lines are read.
+  const stop = whole ? head.length : head.lastIndexOf('\n') + 1;
+  while (start < stop) {
+    let end = head.indexOf('\n', start);
+    if (end < 0 || end > stop) end = stop;
+    lineNo++;
+    const line = head.slice(start, end).trim();
+    start = end + 1;
+    if (line === '' || line.startsWith('#')) continue;
+    sawContent = true;
+    if (line.startsWith(':')) { sawHeader = true; continue; }
+    const c0 = line.charCodeAt(0);
+    if (c0 >= 48 && c0 <= 57) {
+      if (!/^\d+$/.test(line)) throw new InputError(file, lineNo, notFrameNumber(tokenAt(line, 0)));
+      return; // the first frame: from here on, lines need the skeleton
+    }
+    throw new InputError(file, lineNo, beforeAnyFrame(line.split(/\s/, 1)[0]!, sawHeader));
+  }
+  if (!whole) return;
+  if (!sawContent) throw new InputError(file, 0, EMPTY);
+  throw new InputError(file, lineNo, NO_FRAMES);
 }

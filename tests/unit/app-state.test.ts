@@ -16,7 +16,8 @@ import type { ParsedClip } from '../../src/mocap/parsedClip';
 import { describeData } from '../dataDir';
 import { inThreadGraphJob, loadPageClip, until } from './app-fixtures';
 
-const file = (name: string) => new File(['…'], name);
+/** A file by name; an AMC's content starts as CMU's do (the loader checks it before pairing). */
+const file = (name: string) => new File([name.endsWith('.amc') ? '#!OML:ASF\n:FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\n' : '…'], name);
 
 /** Reads clips the parse worker would give for these names; `07_99.amc` fails at line 12. */
 function reader(clips: Record<string, ParsedClip>, asked: string[] = []): ClipReader {
@@ -100,6 +101,29 @@ describeData('loading and the motion graph of real trials', () => {
     // Removing the shown clip shows the last one left.
     loader.removeClip(store.state.currentId!);
     expect(currentClip(store.state)?.name).toBe('07_05.amc');
+  });
+
+  it('reports an empty, binary or non-AMC file at once, not as waiting for its skeleton', async () => {
+    const store = createAppStore();
+    const actions = createActions(store);
+    const asked: string[] = [];
+    const loader = new Loader(store, actions, () => reader({ '07_03.amc': parsed(walk) }, asked));
+    await loader.openFiles([
+      new File([], 'empty.amc'),
+      new File([new Uint8Array(Array.from({ length: 3000 }, (_, k) => (k * 37) % 256))], 'noise.amc'),
+      new File(['Dear diary,\n\ntoday I walked.\n'], 'diary.amc'),
+      file('07_03.amc'),
+    ]);
+    expect(store.state.errors.map((e) => `${e.file}:${e.line}: ${e.problem}`)).toEqual([
+      'empty.amc:0: the file is empty',
+      'noise.amc:1: binary data (NUL byte): not a text motion file',
+      'diary.amc:1: "Dear" before any frame: not an AMC file?',
+    ]);
+    // Only the good one waits for its skeleton, and pairs when it comes.
+    expect(store.state.notes).toEqual(['07_03.amc needs its skeleton (07.asf): open it too']);
+    await loader.openFiles([file('07.asf')]);
+    expect(asked).toEqual(['07.asf+07_03.amc']);
+    expect(store.state.clips.map((c) => c.name)).toEqual(['07_03.amc']);
   });
 
   it('the graph controller reads the graph once the plot is ready, lights and plays what is pointed at, and keeps results per clip', async () => {

@@ -4,7 +4,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { parseAsf } from '../../src/mocap/asf';
-import { parseAmc } from '../../src/mocap/amc';
+import { checkAmcHead, parseAmc } from '../../src/mocap/amc';
 import { parseBvh } from '../../src/mocap/bvh';
 import { InputError } from '../../src/mocap/errors';
 
@@ -111,6 +111,33 @@ describe('bad AMC input names file, line and problem', () => {
     expect(e.line).toBe(line);
     expect(e.problem).toMatch(problem);
     expect(e.message.startsWith(line > 0 ? `bad.amc:${line}: ` : 'bad.amc: ')).toBe(true);
+  });
+});
+
+describe('an AMC checked without its skeleton gets the error the parser gives with it', () => {
+  const noSkeletonNeeded: Array<[string, string]> = [
+    ['binary garbage', '\u0000\u0001\u0002PK\u0003\u0004garbage'],
+    ['an empty file', ''],
+    ['only blank lines and comments', '\n  \n# nothing\n\n'],
+    ['prose, not AMC', 'Dear diary,\ntoday I walked.\n'],
+    ['a bone line before a frame', ':FULLY-SPECIFIED\n:DEGREES\nroot 1 2 3 4 5 6\n'],
+    ['a bad frame number', ':DEGREES\n12a\nroot 1 2 3 4 5 6\n'],
+    ['no frames', ':FULLY-SPECIFIED\n:DEGREES\n'],
+    ['random bytes as text', Array.from({ length: 3000 }, (_, k) => String.fromCharCode((k * 37) % 256)).join('')],
+  ];
+  it.each(noSkeletonNeeded)('%s', (_name, text) => {
+    const withSkeleton = errorOf(() => parseAmc(text, sk(), 'x.amc'));
+    const without = errorOf(() => checkAmcHead('x.amc', text, true));
+    expect(without.message).toBe(withSkeleton.message);
+  });
+
+  it('passes what only the skeleton can judge, and a head cut anywhere in a good file', () => {
+    // Unknown bones and value counts need the skeleton: the parser finds those.
+    expect(() => checkAmcHead('x.amc', AMC.replace('lfemur 10 0 0', 'lclavicle 1'), true)).not.toThrow();
+    for (let cut = 1; cut < AMC.length; cut += 7) expect(() => checkAmcHead('x.amc', AMC.slice(0, cut), false)).not.toThrow();
+    expect(() => checkAmcHead('x.amc', AMC, true)).not.toThrow();
+    // A head that ends before the first frame is not yet "no frames".
+    expect(() => checkAmcHead('x.amc', ':FULLY-SPECIFIED\n:DEGREES\n', false)).not.toThrow();
   });
 });
 
