@@ -55,8 +55,12 @@ mountStatusLine({
   status: $('[data-testid="status"]'),
   notes: $('[data-testid="notes"]'),
   progress: $<HTMLProgressElement>('[data-testid="progress"]'),
+  errorBox: $('[data-testid="error-box"]'),
   errors: $<HTMLUListElement>('[data-testid="errors"]'),
-}, store, actions.dismissError);
+  announce: $('[data-testid="error-announce"]'),
+  toggle: $<HTMLButtonElement>('[data-testid="errors-toggle"]'),
+  dismissAll: $<HTMLButtonElement>('[data-testid="errors-dismiss-all"]'),
+}, store, actions);
 bindClipViews(store, { triangle, speed, figure, timeline, gallery, clipList }, actions, document);
 bindFigureOptions(document, figure, $('#side-legend'), SIDE_COLOURS);
 mountGraphSection({ panel: $('#graph-panel'), host: $('#graph-host'), status: $('[data-testid="graph-status"]') }, store, triangle, graph);

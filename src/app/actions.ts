@@ -29,6 +29,7 @@ export interface Actions {
   /** Shows a failure: an InputError as file:line: problem, anything else under `fallbackFile`. */
   report(err: unknown, fallbackFile: string): void;
   dismissError(id: number): void;
+  dismissAllErrors(): void;
 }
 
 export function createActions(store: AppStore, now: () => number = () => performance.now()): Actions {
@@ -67,5 +68,6 @@ export function createActions(store: AppStore, now: () => number = () => perform
       else fail(fallbackFile, 0, err instanceof Error ? err.message : String(err));
     },
     dismissError: (id) => store.set({ errors: store.state.errors.filter((e) => e.id !== id) }),
+    dismissAllErrors: () => store.set({ errors: [] }),
   };
 }

@@ -59,6 +59,9 @@ describe('actions', () => {
     expect(store.state.errors.map((e) => `${e.file}:${e.line}: ${e.problem}`)).toEqual(['x.amc:7: not a number', 'y.bvh:0: boom']);
     actions.dismissError(store.state.errors[0]!.id);
     expect(store.state.errors.map((e) => e.file)).toEqual(['y.bvh']);
+    actions.report(new InputError('z.asf', 3, 'no root'), 'fallback');
+    actions.dismissAllErrors();
+    expect(store.state.errors).toEqual([]);
   });
 });
 
