@@ -69,7 +69,7 @@ bindFileOpening(window, { button: $('#open-button'), input: $<HTMLInputElement>(
   openFiles: (files) => void loader.openFiles(files),
   openVideo: (file) => void camera.openVideo(file),
 });
-bindKeyboard(document, { hasClip: () => currentClip(store.state) !== null, actions, zoomBy: (f) => triangle.zoomBy(f) });
+bindKeyboard(document, { hasClip: () => currentClip(store.state) !== null, actions, zoomBy: (f) => triangle.zoomBy(f), resetZoom: () => triangle.resetZoom() });
 
 // ---- start
 void getPool();

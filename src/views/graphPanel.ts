@@ -190,7 +190,8 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
   const svgSel = select(root).append('svg')
     .attr('class', 'mg-svg')
     .attr('viewBox', `0 0 ${W} ${H}`)
-    .attr('role', 'img')
+    // A group, not an image: its states and paths are buttons (an image's content is presentational).
+    .attr('role', 'group')
     .attr('aria-label', 'Motion graph in the composite basis')
     .attr('data-testid', 'graph-svg-drawing');
   const svg = svgSel.node()!;

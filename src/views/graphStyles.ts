@@ -19,6 +19,8 @@ const PANEL_CSS = `
 .mg-band text { fill: var(--muted, #8d95a5); font: 10px system-ui, sans-serif; dominant-baseline: central; }
 .mg-band rect.span { cursor: pointer; }
 .mg-band rect.span:hover { stroke: #fff; stroke-width: 1; }
+.mg-band rect.span:focus { outline: none; }
+.mg-band rect.span:focus-visible { stroke: #ffe08a; stroke-width: 2; }
 .mg-band .mg-band-hl { fill: rgba(122, 162, 247, 0.28); stroke: #7aa2f7; stroke-width: 1; }
 .mg-band .mg-band-cursor { stroke: #ffe08a; stroke-width: 1.5; }
 .mg-spans .mg-span-tri { fill: rgba(122, 162, 247, 0.16); stroke: #7aa2f7; stroke-width: 1.3; }

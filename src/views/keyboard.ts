@@ -1,5 +1,5 @@
 /**
- * The page's keys: space play/pause, ← → a frame, Home/End, + − zoom the plot. Keys typed into
+ * The page's keys: space play/pause, ← → a frame, Home/End, + − zoom the plot, 0 resets its zoom. Keys typed into
  * a field, or meant for a focused control, are left to it.
  */
 import type { Actions } from '../app/actions';
@@ -9,6 +9,7 @@ export interface KeyTargets {
   hasClip(): boolean;
   actions: Pick<Actions, 'togglePlay' | 'step' | 'seek' | 'seekEnd'>;
   zoomBy(factor: number): void;
+  resetZoom(): void;
 }
 
 export function bindKeyboard(target: Document, to: KeyTargets): void {
@@ -33,7 +34,8 @@ export function bindKeyboard(target: Document, to: KeyTargets): void {
     else if (ev.key === 'Home') a.seek(0);
     else if (ev.key === 'End') a.seekEnd();
     else if (ev.key === '+' || ev.key === '=') to.zoomBy(1.5);
-    else if (ev.key === '-') to.zoomBy(1 / 1.5);
+    else if (ev.key === '-' || ev.key === '_') to.zoomBy(1 / 1.5);
+    else if (ev.key === '0') to.resetZoom();
     else handled = false;
     if (handled) ev.preventDefault();
   });

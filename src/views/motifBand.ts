@@ -1,6 +1,10 @@
 /**
  * The motif band: the motifs of a clip (docs/motion-graphs.md §5) as coloured spans in lanes
  * under the triangle's time axis, one lane per label present.
+ *
+ * Keyboard: the band is one tab stop (the motif last focused); ← → move to the previous or
+ * next motif in its lane, ↑ ↓ to the nearest one in the lane above or below, Home/End to the
+ * lane's ends; focus lights a motif as hovering does, Enter or space goes there as a click does.
  */
 import { select } from 'd3';
 import type { Motif, MotifLabel } from '../graph/types';
@@ -75,7 +79,8 @@ const LANE_ORDER: MotifLabel[] = [
  */
 export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): MotifBand {
   ensureGraphStyle();
-  const svgSel = select(host).append('svg').attr('class', 'mg-band').attr('data-testid', 'motif-band');
+  const svgSel = select(host).append('svg').attr('class', 'mg-band').attr('data-testid', 'motif-band')
+    .attr('role', 'group').attr('aria-label', 'Motifs: arrow keys move between them, Enter goes to one');
   const lanesG = svgSel.append('g');
   const marks = svgSel.append('g').attr('class', 'mg-band-marks').attr('pointer-events', 'none');
   const cursorLine = svgSel.append('line').attr('class', 'mg-band-cursor').attr('pointer-events', 'none');
@@ -89,6 +94,46 @@ export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): 
   let highlights: readonly { from: number; to: number }[] | null = null;
   let cursor: number | null = null;
   let height = LANE;
+  /** The spans drawn, lane by lane in time order; `active` is the one that takes the focus. */
+  let drawn: { m: Motif; lane: number; el: SVGRectElement }[] = [];
+  let active: Motif | null = null;
+
+  function focusSpan(k: number): void {
+    const d = drawn[k];
+    if (!d) return;
+    for (const o of drawn) o.el.setAttribute('tabindex', o === d ? '0' : '-1');
+    active = d.m;
+    d.el.focus();
+  }
+
+  function onKey(ev: KeyboardEvent, k: number): void {
+    const d = drawn[k]!;
+    const inLane = drawn.map((o, i) => [o, i] as const).filter(([o]) => o.lane === d.lane);
+    const at = inLane.findIndex(([, i]) => i === k);
+    const nearestIn = (lane: number) => {
+      let best = -1;
+      let dist = Infinity;
+      drawn.forEach((o, i) => {
+        if (o.lane !== lane) return;
+        const e = Math.abs(o.m.from - d.m.from);
+        if (e < dist) { dist = e; best = i; }
+      });
+      return best;
+    };
+    let to = -1;
+    if (ev.key === 'Enter' || ev.key === ' ') { opts.onClick?.(d.m); }
+    else if (ev.key === 'ArrowRight') to = inLane[Math.min(inLane.length - 1, at + 1)]![1];
+    else if (ev.key === 'ArrowLeft') to = inLane[Math.max(0, at - 1)]![1];
+    else if (ev.key === 'Home') to = inLane[0]![1];
+    else if (ev.key === 'End') to = inLane[inLane.length - 1]![1];
+    else if (ev.key === 'ArrowDown') to = nearestIn(d.lane + 1);
+    else if (ev.key === 'ArrowUp') to = nearestIn(d.lane - 1);
+    else return;
+    // The page's own keys (frame steps, play) stay out of it.
+    ev.preventDefault();
+    ev.stopPropagation();
+    if (to >= 0) focusSpan(to);
+  }
 
   /** The mapping in use: page frame (cell centre) → x. */
   function xOf(f: number): number {
@@ -102,15 +147,17 @@ export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): 
   const pixelsPerFrame = () => (axis ? axis.k : (width - left) / Math.max(1, to - from));
 
   function draw(): void {
+    const hadFocus = svgSel.node()!.contains(document.activeElement);
     lanesG.selectAll('*').remove();
+    drawn = [];
     const lanes = LANE_ORDER.filter((l) => motifs.some((m) => m.label === l));
     height = Math.max(LANE, lanes.length * (LANE + LANE_GAP));
     const full = Math.max(host.clientWidth, axis ? axis.left + axis.width : width);
     svgSel.attr('width', full).attr('height', height).attr('viewBox', `0 0 ${full} ${height}`);
     const [x0, x1] = plotRange();
     const half = pixelsPerFrame() / 2;
-    lanes.forEach((label, k) => {
-      const y = k * (LANE + LANE_GAP);
+    lanes.forEach((label, lane) => {
+      const y = lane * (LANE + LANE_GAP);
       // Lane names sit right of the plot, where the triangle keeps its legend.
       lanesG.append('text').attr('x', x1 + 22).attr('y', y + LANE / 2).attr('text-anchor', 'start').text(motifWords(label));
       for (const m of motifs) {
@@ -118,7 +165,9 @@ export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): 
         const a = Math.max(x0, xOf(m.from - base) - half);
         const b = Math.min(x1, xOf(m.to - base) + half);
         if (b <= a) continue;
-        lanesG.append('rect').attr('class', 'span').attr('x', a).attr('y', y).attr('width', Math.max(1, b - a)).attr('height', LANE)
+        const words = `${motifWords(label)}, frames ${m.from} to ${m.to}${m.period_s ? `, period ${m.period_s.toFixed(2)} s` : ''}, score ${m.score.toFixed(2)}`;
+        const k = drawn.length;
+        const rect = lanesG.append('rect').attr('class', 'span').attr('x', a).attr('y', y).attr('width', Math.max(1, b - a)).attr('height', LANE)
           .attr('rx', 2).attr('fill', MOTIF_COLOURS[label])
           // Weak readings lighter: the span's opacity follows its score.
           .attr('fill-opacity', scoreOpacity(m.score))
@@ -127,9 +176,20 @@ export function mountMotifBand(host: HTMLElement, opts: MotifBandOptions = {}): 
           .on('pointerenter', () => opts.onHover?.(m))
           .on('pointerleave', () => opts.onHover?.(null))
           .on('click', () => opts.onClick?.(m))
-          .append('title').text(`${label}: frames ${m.from}–${m.to}${m.period_s ? `, period ${m.period_s.toFixed(2)} s` : ''}, score ${m.score.toFixed(2)}`);
+          .attr('role', 'button')
+          .attr('tabindex', -1)
+          .attr('aria-label', words)
+          .on('focus', () => { active = m; opts.onHover?.(m); })
+          .on('blur', () => opts.onHover?.(null))
+          .on('keydown', (ev: KeyboardEvent) => onKey(ev, k));
+        rect.append('title').text(`${label}: frames ${m.from}–${m.to}${m.period_s ? `, period ${m.period_s.toFixed(2)} s` : ''}, score ${m.score.toFixed(2)}`);
+        drawn.push({ m, lane, el: rect.node()! });
       }
     });
+    // One tab stop: the motif last focused, else the first; kept through a redraw (zoom, pan).
+    const keep = Math.max(0, drawn.findIndex((d) => d.m === active));
+    if (drawn[keep]) drawn[keep]!.el.setAttribute('tabindex', '0');
+    if (hadFocus && drawn[keep]) drawn[keep]!.el.focus();
     drawMarks();
   }
 

@@ -18,7 +18,8 @@ export interface Session {
   close(): Promise<void>;
 }
 
-export async function openBrowser(viewport = { width: 1280, height: 720 }): Promise<Session> {
+/** `extraArgs`: more Chromium switches (e.g. a fake camera). */
+export async function openBrowser(viewport = { width: 1280, height: 720 }, extraArgs: string[] = []): Promise<Session> {
   const dir = mkdtempSync(join(tmpdir(), 'pp-e2e-'));
   const context = await chromium.launchPersistentContext(dir, {
     executablePath: '/usr/bin/chromium',
@@ -26,7 +27,7 @@ export async function openBrowser(viewport = { width: 1280, height: 720 }): Prom
     viewport,
     acceptDownloads: true,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+      '--disable-background-networking', '--disable-component-update', '--disable-sync', ...extraArgs],
   });
   const page = context.pages()[0] ?? await context.newPage();
   const problems: string[] = [];

@@ -5,6 +5,7 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Page } from 'playwright-core';
+import { seriousViolations } from './axe';
 import { openBrowser, shot, waitStatus, type Session } from './browser';
 
 const site = inject('site');
@@ -87,6 +88,8 @@ describe('bad files', () => {
     expect(await toggle.getAttribute('aria-expanded')).toBe('false');
     // The screen reader hears the newest.
     expect(await s.page.textContent('[data-testid="error-announce"]')).toBe(errors[0]);
+    // The list passes axe-core (a list is no alert; the live region beside it is).
+    expect(await seriousViolations(s.page)).toEqual([]);
     await shot(s.page, '15-errors-collapsed');
 
     // Opened by keyboard: every failure shows.
