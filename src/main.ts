@@ -57,8 +57,12 @@ mountStatusLine({
   status: $('[data-testid="status"]'),
   notes: $('[data-testid="notes"]'),
   progress: $<HTMLProgressElement>('[data-testid="progress"]'),
+  errorBox: $('[data-testid="error-box"]'),
   errors: $<HTMLUListElement>('[data-testid="errors"]'),
-}, store, actions.dismissError);
+  announce: $('[data-testid="error-announce"]'),
+  toggle: $<HTMLButtonElement>('[data-testid="errors-toggle"]'),
+  dismissAll: $<HTMLButtonElement>('[data-testid="errors-dismiss-all"]'),
+}, store, actions);
 bindClipViews(store, { triangle, speed, figure, timeline, gallery, clipList }, actions, document);
 bindFigureOptions(document, figure, $('#side-legend'), SIDE_COLOURS);
 mountGraphSection({ panel: $('#graph-panel'), host: $('#graph-host'), status: $('[data-testid="graph-status"]') }, store, triangle, graph);
@@ -68,7 +72,7 @@ bindFileOpening(window, { button: $('#open-button'), input: $<HTMLInputElement>(
   openFiles: (files) => void loader.openFiles(files),
   openVideo: (file) => void camera.openVideo(file),
 });
-bindKeyboard(document, { hasClip: () => currentClip(store.state) !== null, actions, zoomBy: (f) => triangle.zoomBy(f) });
+bindKeyboard(document, { hasClip: () => currentClip(store.state) !== null, actions, zoomBy: (f) => triangle.zoomBy(f), resetZoom: () => triangle.resetZoom() });
 
 // ---- start
 void getPool();
