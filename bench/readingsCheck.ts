@@ -208,6 +208,7 @@ export const GALLERY_READINGS: Record<SynthMotionName, { label: MotifLabel | nul
   'side-kicks': { label: null, shape: { symmetricStates: 1, mirrorPairs: 1, mirroredPaths: 1, loop: true } },
   'butterfly': { label: 'symmetric-cycle', shape: { symmetricStates: 1, symmetricLoop: true } },
   'arm-wave': { label: 'asymmetric-palindrome', shape: { reversibleEdge: true } },
+  'walking-turns': { label: 'anti-phase-cycle', shape: { mirrorPairs: 1, mirroredPaths: 1 } },
 };
 
 /** Unmet expectations of a gallery motion's reading (empty: read as built). */

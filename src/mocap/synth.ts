@@ -19,10 +19,11 @@
  */
 import { qaxis, qconj, qeuler, qmul, qnormalize, qrotate, type Quat, type Vec3 } from './quat';
 import { FOOT, SYNTH_BONES, UNITS_PER_METRE, synthBone, synthSkeletonAsf, type SynthBone } from './synthSkeleton';
+import { WALKING_WITH_TURNS, walkingWithTurns } from './synthWalkTurns';
 
 export type SynthMotionName =
   | 'still' | 'jumping-jacks' | 'walking' | 'walking-in-place' | 'jogging-in-place'
-  | 'limping' | 'side-kicks' | 'butterfly' | 'arm-wave';
+  | 'limping' | 'side-kicks' | 'butterfly' | 'arm-wave' | 'walking-turns';
 
 export interface SynthMotionInfo {
   name: SynthMotionName;
@@ -83,6 +84,7 @@ export const SYNTH_MOTIONS: readonly SynthMotionInfo[] = [
     reading: 'Red identity axis (one arm raised: asymmetric) with red lines perpendicular to it at every turning point of the wave (the hand retraces its path: a palindrome), and the whole clip mirrored in time about its middle.',
     periodMeaning: 'one wave (out and back)', defaultPeriod: 0.8, defaultDuration: 5,
   },
+  WALKING_WITH_TURNS,
 ];
 
 export interface SynthParams {
@@ -1115,6 +1117,7 @@ const BUILDERS: Record<SynthMotionName, (r: Resolved) => Plan> = {
   'side-kicks': sideKicks,
   'butterfly': butterfly,
   'arm-wave': armWave,
+  'walking-turns': (r) => walkingWithTurns(walking(r), r),
 };
 
 // ───────────────────────── noise and text ─────────────────────────

@@ -1,0 +1,199 @@
+/**
+ * Turns the walk's planned paths into frames (docs/synthesis.md §5): each path's frames, placed
+ * on the floor where the last one ended, its rotations taken from the recording (mirrored for a
+ * mirrored path), and the transition smoothed over a short window — inertialisation (default),
+ * a slerp cross-fade, or a cut. The root's place and heading come straight from the placement:
+ * they are continuous by construction.
+ */
+import { qaxis, qmul, readQuat, writeQuat, type Quat } from '../mocap/quat';
+import { angularStep, axisAngle, decayAt, ease, offsetDecay, slerpInto, type OffsetDecay } from './blend';
+import { Placement } from './floor';
+import type { PlannedPath } from './markov';
+import type { SynthesisModel } from './model';
+
+export type BlendMethod = 'inertial' | 'slerp' | 'cut';
+
+export interface PlayOptions {
+  blend: BlendMethod;
+  /** Length of the transition window, seconds. */
+  blendWindow_s: number;
+}
+
+export const DEFAULT_PLAY: Readonly<PlayOptions> = Object.freeze({ blend: 'inertial', blendWindow_s: 0.25 });
+
+/** One synthesized frame, in the recording's joints. */
+export interface SynthesisFrame {
+  /** joints × 4: each joint's rotation L as a Clip holds it (the root's with the figure's heading). */
+  rotations: Float64Array;
+  /** Root position, metres (x, height y, z). */
+  root: Float64Array;
+  /** Heading of the root, radians about +y. */
+  heading: number;
+  /** Index of the path being played (model.paths) and the frame within it. */
+  path: number;
+  pathFrame: number;
+  /** Inside a transition window. */
+  blending: boolean;
+}
+
+export function emptyFrame(model: SynthesisModel): SynthesisFrame {
+  return { rotations: new Float64Array(model.source.clip.joints.length * 4), root: new Float64Array(3), heading: 0, path: -1, pathFrame: 0, blending: false };
+}
+
+export class PathPlayer {
+  readonly model: SynthesisModel;
+  readonly options: PlayOptions;
+  private readonly nj: number;
+  private readonly window: number;
+  private place: Placement | null = null;
+  private plan: PlannedPath | null = null;
+  private pending = false;
+  /** The last two frames played, in local rotations (root without heading), and root heights. */
+  private last = new Float64Array(0);
+  private before = new Float64Array(0);
+  private lastY = 0;
+  private beforeY = 0;
+  private lastX = 0;
+  private lastZ = 0;
+  private played = 0;
+  /** The root's offset from the new path's placement at the transition (floor x, z), and its decay. */
+  private rootOffset: [number, number] = [0, 0];
+  private rootDecay: OffsetDecay | null = null;
+  // Inertialisation: per joint the offset's axis and decay; the root height's offset.
+  private axes = new Float64Array(0);
+  private decays: OffsetDecay[] = [];
+  private yDecay: OffsetDecay | null = null;
+  private ySign = 1;
+  // Cross-fade: the path being faded out, played on past its end.
+  private fadeFrom: { table: Float64Array; end: number; dir: number } | null = null;
+  private local: Float64Array;
+
+  constructor(model: SynthesisModel, options: Partial<PlayOptions> = {}) {
+    this.model = model;
+    this.options = { ...DEFAULT_PLAY, ...options };
+    this.nj = model.source.clip.joints.length;
+    this.window = Math.max(1, Math.round(this.options.blendWindow_s * model.source.clip.fps));
+    this.local = new Float64Array(this.nj * 4);
+  }
+
+  /** Starts a planned path; it continues from the end of the previous one. */
+  begin(plan: PlannedPath): void {
+    const path = this.model.paths[plan.path]!;
+    const prev = this.plan ? this.model.paths[this.plan.path]! : null;
+    this.plan = plan;
+    this.place = new Placement(path, plan.turn, plan.start);
+    this.pending = this.played === 0;
+    this.decays = [];
+    this.yDecay = null;
+    this.rootDecay = null;
+    this.fadeFrom = null;
+    if (this.played === 0 || this.options.blend === 'cut') return;
+    // The placement keeps the feet where they were; the root is carried from where it was onto it.
+    this.rootOffset = [this.lastX - plan.start.x, this.lastZ - plan.start.z];
+    this.rootDecay = offsetDecay(Math.hypot(...this.rootOffset), 0, this.window);
+    const { source } = this.model;
+    const table = path.mirrored ? source.poseMirror : source.pose;
+    const f0 = path.frames[0]!;
+    const f1 = path.frames[Math.min(1, path.frames.length - 1)]!;
+    if (this.options.blend === 'slerp') {
+      if (prev) {
+        this.fadeFrom = {
+          table: prev.mirrored ? source.poseMirror : source.pose,
+          end: prev.frames[prev.frames.length - 1]!,
+          dir: prev.backward ? -1 : 1,
+        };
+      }
+      return;
+    }
+    // Inertialisation: the offset from the new first pose to the last played, and the velocity gap.
+    const nj = this.nj;
+    this.axes = new Float64Array(nj * 3);
+    const hasVelocity = this.played > 1;
+    for (let j = 0; j < nj; j++) {
+      const o = j * 4;
+      const qPrev = readQuat(this.last, o);
+      const qNew = readQuat(table, (f0 * nj + j) * 4);
+      const off = qmul(qPrev, [qNew[0], -qNew[1], -qNew[2], -qNew[3]] as Quat);
+      const { axis, angle } = axisAngle(off);
+      this.axes.set(axis, j * 3);
+      let v0 = 0;
+      if (hasVelocity) {
+        const wPrev = angularStep(this.before, o, this.last, o);
+        const wNew = angularStep(table, (f0 * nj + j) * 4, table, (f1 * nj + j) * 4);
+        v0 = axis[0] * (wPrev[0] - wNew[0]) + axis[1] * (wPrev[1] - wNew[1]) + axis[2] * (wPrev[2] - wNew[2]);
+      }
+      this.decays.push(offsetDecay(angle, process.env.NOV ? 0 : v0, this.window));
+    }
+    const y0 = this.lastY - source.state.rootY[f0]!;
+    const vy = hasVelocity ? (this.lastY - this.beforeY) - (source.state.rootY[f1]! - source.state.rootY[f0]!) : 0;
+    this.ySign = y0 < 0 ? -1 : 1;
+    this.yDecay = offsetDecay(Math.abs(y0), this.ySign * vy, this.window);
+  }
+
+  /** Writes the next frame of the current path into `out`; false when the path has no frames left. */
+  nextFrame(out: SynthesisFrame): boolean {
+    const place = this.place;
+    if (!place || !this.plan) return false;
+    if (this.pending) this.pending = false;
+    else if (place.done) return false;
+    else place.advance();
+    const k = place.k;
+    const path = place.path;
+    const { source } = this.model;
+    const nj = this.nj;
+    const src = path.frames[k]!;
+    const table = path.mirrored ? source.poseMirror : source.pose;
+    const local = this.local;
+    let y = source.state.rootY[src]!;
+    let blending = false;
+    let carry = 0;
+    if (this.decays.length && k > 0) {
+      for (let j = 0; j < nj; j++) {
+        const d = this.decays[j]!;
+        const x = decayAt(d, k);
+        const qNew = readQuat(table, (src * nj + j) * 4);
+        if (x === 0) { writeQuat(local, j * 4, qNew); continue; }
+        blending = true;
+        const h = x / 2;
+        const s = Math.sin(h);
+        const a = this.axes;
+        writeQuat(local, j * 4, qmul([Math.cos(h), a[j * 3]! * s, a[j * 3 + 1]! * s, a[j * 3 + 2]! * s], qNew));
+      }
+      if (this.yDecay) y += this.ySign * decayAt(this.yDecay, k);
+      if (this.rootDecay && this.rootDecay.x0 > 0) carry = decayAt(this.rootDecay, k) / this.rootDecay.x0;
+    } else if (this.fadeFrom && k > 0 && k <= this.window) {
+      blending = k < this.window;
+      const f = this.fadeFrom;
+      const c = Math.min(source.clip.nFrames - 1, Math.max(0, f.end + f.dir * k));
+      const w = ease(k / this.window);
+      for (let j = 0; j < nj; j++) slerpInto(f.table, (c * nj + j) * 4, table, (src * nj + j) * 4, w, local, j * 4);
+      y = (1 - w) * source.state.rootY[c]! + w * y;
+      carry = 1 - w;
+    } else {
+      local.set(table.subarray(src * nj * 4, (src + 1) * nj * 4));
+    }
+    // Keep the last two frames for the next transition's velocities.
+    if (this.last.length !== local.length) { this.last = new Float64Array(local.length); this.before = new Float64Array(local.length); }
+    const t = this.before;
+    this.before = this.last;
+    this.last = t;
+    this.last.set(local);
+    this.beforeY = this.lastY;
+    this.lastY = y;
+    this.played++;
+
+    out.rotations.set(local);
+    const r = source.root * 4;
+    writeQuat(out.rotations, r, qmul(qaxis(1, place.heading), readQuat(local, r)));
+    out.root[0] = place.x + carry * this.rootOffset[0];
+    out.root[1] = y;
+    out.root[2] = place.z + carry * this.rootOffset[1];
+    this.lastX = out.root[0];
+    this.lastZ = out.root[2];
+    out.heading = place.heading;
+    out.path = this.plan.path;
+    out.pathFrame = k;
+    out.blending = blending;
+    return true;
+  }
+}
