@@ -124,7 +124,7 @@ describe('the demo (synthetic motions)', () => {
     const items = await s.page.$$eval('[data-testid="gallery"] button.motion', (bs) => bs.map((b) => ({
       name: (b as HTMLElement).dataset.name, reading: b.querySelector('.motion-reading')?.textContent ?? '',
     })));
-    expect(items.map((i) => i.name).sort()).toEqual(['arm-wave', 'butterfly', 'jogging-in-place', 'jumping-jacks', 'limping', 'side-kicks', 'still', 'walking', 'walking-in-place']);
+    expect(items.map((i) => i.name).sort()).toEqual(['arm-wave', 'butterfly', 'jogging-in-place', 'jumping-jacks', 'limping', 'side-kicks', 'still', 'walking', 'walking-in-place', 'walking-turns']);
     for (const i of items) expect(i.reading.length).toBeGreaterThan(40);
     const links = s.page.locator('[data-testid="downloads"] a');
     expect(await links.count()).toBe(2);

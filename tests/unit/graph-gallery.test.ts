@@ -62,7 +62,7 @@ describe('synthetic gallery: label and graph shape', () => {
     expect(matched.length).toBeGreaterThanOrEqual(turns.length - 2);
   });
 
-  for (const name of ['walking', 'walking-in-place'] as const) {
+  for (const name of ['walking', 'walking-in-place', 'walking-turns'] as const) {
     it.each(cases(name))(`${name} (%s) → anti-phase cycle: A and A* joined by aa* and (aa*)*`, (_, v) => {
       const { r, synth } = analyseSynth(name, { noise: v.noise, period: v.period });
       expect(r.classification.labels[0]).toBe('anti-phase-cycle');

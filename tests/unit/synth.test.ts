@@ -427,7 +427,7 @@ describe('parameters', () => {
 
   it('lists every motion with its motif and a reading for the gallery', () => {
     expect(SYNTH_MOTIONS.map((m) => m.name).sort()).toEqual(
-      ['arm-wave', 'butterfly', 'jogging-in-place', 'jumping-jacks', 'limping', 'side-kicks', 'still', 'walking', 'walking-in-place']);
+      ['arm-wave', 'butterfly', 'jogging-in-place', 'jumping-jacks', 'limping', 'side-kicks', 'still', 'walking', 'walking-in-place', 'walking-turns']);
     for (const m of SYNTH_MOTIONS) {
       expect(m.reading.length).toBeGreaterThan(40);
       expect(m.motif.length).toBeGreaterThan(5);
@@ -538,5 +538,51 @@ describe('identities of D and D* on synthetic motion (docs/conventions.md §4.1)
     const turned = bodyState({ ...clip, rotations: rot, rootPosition: pos });
     const original = bodyState(clip);
     for (let k = 0; k < original.psi.length; k++) expect(Math.abs(turned.psi[k]! - original.psi[k]!)).toBeLessThan(1e-12);
+  });
+});
+
+describe('walking with turns (the synthesiser steers its walk on the floor)', () => {
+  const straight = clipFromSynth(synthesize('walking', { duration: 10, noise: 0 }));
+  const turning = clipFromSynth(synthesize('walking-turns', { duration: 10, noise: 0 }));
+  const a = bodyState(straight);
+  const b = bodyState(turning);
+
+  it('has the straight walk\'s body state: only the heading and the place on the floor change', () => {
+    let worst = 0;
+    for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(Math.abs(a.psi[k]!) - Math.abs(b.psi[k]!)));
+    // The AMC text keeps 6 decimals of a degree: the rebuilt Ψ agrees to that rounding.
+    expect(worst).toBeLessThan(1e-4);
+  });
+
+  it('turns 45° a step in its curves, left then right: the heading swings by half a turn each way', () => {
+    const h = b.heading;
+    const fps = turning.fps;
+    // Programme (walkingTurns.ts): 2 cycles straight, 2 cycles left (4 steps of 45°), 1 straight, 2 right.
+    const at = (t: number) => h[Math.round(t * fps)]! / DEG;
+    expect(Math.abs(at(2.2) - at(0))).toBeLessThan(3);
+    expect(at(4.4) - at(2.2)).toBeGreaterThan(170);
+    expect(at(4.4) - at(2.2)).toBeLessThan(190);
+    expect(at(7.7) - at(5.5)).toBeLessThan(-170);
+    // The straight walk only sways (pelvis yaw).
+    expect((Math.max(...a.heading) - Math.min(...a.heading)) / DEG).toBeLessThan(15);
+  });
+
+  it('pivots on the stance foot: a foot on the floor moves no faster than in the straight walk', () => {
+    const speedOnFloor = (clip: Clip) => {
+      const p = jointPositions(clip);
+      const nj = clip.joints.length;
+      const toes = ['ltoes', 'rtoes'].map((n) => clip.joints.findIndex((j) => j.name === n));
+      const speeds: number[] = [];
+      for (let f = 1; f < clip.nFrames; f++) {
+        for (const j of toes) {
+          const o = (f * nj + j) * 3;
+          if (p[o + 1]! > 0.03) continue;
+          speeds.push(Math.hypot(p[o]! - p[o - nj * 3]!, p[o + 2]! - p[o - nj * 3 + 2]!) * clip.fps);
+        }
+      }
+      speeds.sort((x, y) => x - y);
+      return speeds[Math.floor(0.95 * (speeds.length - 1))]!;
+    };
+    expect(speedOnFloor(turning)).toBeLessThan(Math.max(0.25, 1.5 * speedOnFloor(straight)));
   });
 });

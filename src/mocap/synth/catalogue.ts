@@ -13,6 +13,7 @@ import { limping } from './limping';
 import { sideKicks } from './sideKicks';
 import { butterfly } from './butterfly';
 import { armWave } from './armWave';
+import { walkingTurns } from './walkingTurns';
 
 /** A motion of the catalogue: its gallery text and the plan that builds it. */
 export interface SynthMotionDefinition {
@@ -75,6 +76,11 @@ const CATALOGUE = [
     name: 'arm-wave', title: 'Waving one arm', motif: 'asymmetric palindromic motion',
     reading: 'Red identity axis (one arm raised: asymmetric) with red lines perpendicular to it at every turning point of the wave (the hand retraces its path: a palindrome), and the whole clip mirrored in time about its middle.',
     periodMeaning: 'one wave (out and back)', defaultPeriod: 0.8, defaultDuration: 5, plan: armWave,
+  },
+  {
+    name: 'walking-turns', title: 'Walking with turns', motif: 'anti-phase motion',
+    reading: 'The picture of walking (red axis, red stripes one gait period apart, cyan stripes halfway between): turning changes only the heading, which the body state leaves out, so every step is still the mirror image of the one before; the turns show in the root track, not in the plot.',
+    periodMeaning: 'gait cycle (two steps)', defaultPeriod: 1.1, defaultDuration: 16, plan: walkingTurns,
   },
 ] as const satisfies readonly SynthMotionDefinition[];
 

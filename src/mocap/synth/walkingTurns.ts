@@ -12,15 +12,11 @@
  * while the foot rolls onto it), as a person pivots on the stance foot. The turn of each step is
  * spread over its single support by a raised cosine, so the turn rate starts and ends at zero.
  */
-import type { SynthExpected, SynthMotionInfo } from './synth';
-import { qaxis, qmul, qrotate, type Vec3 } from './quat';
-import { FOOT } from './synthSkeleton';
-
-export const WALKING_WITH_TURNS: SynthMotionInfo = {
-  name: 'walking-turns', title: 'Walking with turns', motif: 'anti-phase motion',
-  reading: 'The picture of walking (red axis, red stripes one gait period apart, cyan stripes halfway between): turning changes only the heading, which the body state leaves out, so every step is still the mirror image of the one before; the turns show in the root track, not in the plot.',
-  periodMeaning: 'gait cycle (two steps)', defaultPeriod: 1.1, defaultDuration: 16,
-};
+import { qaxis, qmul, qrotate, type Vec3 } from '../quat';
+import { FOOT } from './skeleton';
+import type { BodyFrame } from './body';
+import type { SynthPlan, SynthPlanParams } from './plan';
+import { walking } from './walking';
 
 /** Heading change per step in a curve, degrees (a turning circle of about 1.2 m at 0.65 m a step). */
 export const TURN_PER_STEP_DEG = 45;
@@ -31,11 +27,7 @@ const PROGRAMME: ReadonlyArray<{ cycles: number; turn: number }> = [
   { cycles: 1, turn: 1 }, { cycles: 1, turn: -1 }, { cycles: 1, turn: 0 },
 ];
 
-/** What this module reads of the synthesiser's frame description (body frame, metres, degrees). */
-interface FootPose { ankle: Vec3; pitch: number; yaw: number }
-interface StepFrame { originX: number; originZ: number; heading: number; legL: FootPose; legR: FootPose }
-type PlanExpected = Omit<SynthExpected, 'speed_mps' | 'headingChange_deg'>;
-interface PlanOf<F> { frameAt(t: number): F; expected(fps: number, nFrames: number): PlanExpected }
+type PlanExpected = ReturnType<SynthPlan['expected']>;
 
 const DEG = Math.PI / 180;
 /** The pivot schedule is integrated at 1200 Hz and interpolated to the clip's frames. */
@@ -58,14 +50,14 @@ function turnAt(t: number, period: number): number {
 }
 
 /** World point of a body-frame point of a frame (the encoder's convention: x' = c x + s z, z' = −s x + c z). */
-function toWorld(f: StepFrame, p: Vec3): Vec3 {
+function toWorld(f: BodyFrame, p: Vec3): Vec3 {
   const c = Math.cos(f.heading);
   const s = Math.sin(f.heading);
   return [f.originX + c * p[0] + s * p[2], p[1], f.originZ - s * p[0] + c * p[2]];
 }
 
 /** Ball and heel contact points of one foot, world frame (the right foot is the mirror of the left). */
-function contacts(f: StepFrame, side: 0 | 1): [Vec3, Vec3] {
+function contacts(f: BodyFrame, side: 0 | 1): [Vec3, Vec3] {
   const leg = side === 0 ? f.legL : f.legR;
   const m = (v: Vec3): Vec3 => (side === 0 ? v : [-v[0], v[1], v[2]]);
   const r = qmul(qaxis(1, leg.yaw * DEG), qaxis(0, leg.pitch * DEG));
@@ -77,11 +69,12 @@ function contacts(f: StepFrame, side: 0 | 1): [Vec3, Vec3] {
 }
 
 /**
- * The walk `walk` steered by the programme. Returns a plan of the same kind: each frame is the
- * straight walk's with its origin and heading moved by the rigid motion T(t) of the floor that
- * pivots about the stance foot.
+ * The synthesiser's walk steered by the programme: each frame is the straight walk's with its
+ * origin and heading moved by the rigid motion T(t) of the floor that pivots about the stance
+ * foot.
  */
-export function walkingWithTurns<F extends StepFrame>(walk: PlanOf<F>, r: { period: number; duration: number }): PlanOf<F> {
+export function walkingTurns(r: SynthPlanParams): SynthPlan {
+  const walk = walking(r);
   const n = Math.ceil(r.duration * GRID_HZ) + 2;
   const dt = 1 / GRID_HZ;
   // The straight walk's contact points on the grid, and which of them rest on the floor.
