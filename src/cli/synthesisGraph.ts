@@ -7,16 +7,16 @@
 import type { MotionGraph } from '../graph/types';
 import { ANALYSIS_FPS, analyzeMotion, type GraphThresholds } from '../graph/index';
 import { analysisInput } from '../graph/input';
-import type { BodyState } from '../mocap/state';
+import { selectFrames, type BodyState } from '../mocap/state';
 import type { Clip } from '../mocap/types';
-import type { DistanceEngine } from './engine';
+import { distanceMatrices } from '../node/kernelNode';
 
-export async function graphOfClip(clip: Clip, state: BodyState, engine: DistanceEngine, thresholds: Partial<GraphThresholds> = {}): Promise<MotionGraph> {
+export function graphOfClip(clip: Clip, state: BodyState, thresholds: Partial<GraphThresholds> = {}): MotionGraph {
   const step = Math.max(1, Math.round(state.fps / ANALYSIS_FPS));
-  engine.setState({ psi: Float32Array.from(state.psi), twin: state.twin, weights: state.weights });
-  const m = await engine.square(step);
+  const rows = selectFrames(state, 0, state.nFrames, step);
+  const m = distanceMatrices({ psi: Float32Array.from(rows.psi), twin: rows.twin, weights: rows.weights });
   const a = analyzeMotion(analysisInput(
-    { D: m.D, Dstar: m.Dstar, n: m.rows, fps: state.fps / step },
+    { D: m.D, Dstar: m.Dstar, n: rows.nFrames, fps: rows.fps },
     { frameOffset: clip.frameNumbers[0]!, frameStep: step },
     { rootXZ: state.rootXZ, heading: state.heading, step },
   ), thresholds);

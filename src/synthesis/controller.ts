@@ -65,6 +65,8 @@ export interface SynthesisController {
   /** The path being played, or null before the first frame. */
   currentPath(): PlayedPath | null;
   played(): readonly PlayedPath[];
+  /** Σ |added turn| over the paths played, degrees (0 with the pure controller). */
+  addedTurnDeg(): number;
   /** P (n × n, row-major) where the figure will choose next: at the end of the current path. */
   transitionMatrix(): { n: number; P: Float64Array };
   /** Row of P of the current path: the probabilities of what follows it (length n). */
@@ -105,13 +107,16 @@ export function createSynthesisController(model: SynthesisModel, options: Partia
   };
 
   const beginNext = () => {
+    // Plan from where the figure stands (a foot lock may have moved it off the plan).
+    const at = player.placed();
+    if (at) walk.pose = { ...walk.pose, x: at.x, z: at.z };
     const plan: PlannedPath = walk.next();
     player.begin(plan);
     history.push({ path: model.paths[plan.path]!, turnDeg: (plan.turn * 180) / Math.PI, startFrame: Math.max(0, count - 1), start: plan.start, end: plan.end });
     pathsSince++;
   };
 
-  const distance = (): number | null => (target && count > 0 ? Math.hypot(frame.root[0] - target[0], frame.root[2] - target[1]) : null);
+  const distance = (): number | null => (target && count > 0 ? Math.hypot(frame.root[0]! - target[0], frame.root[2]! - target[1]) : null);
 
   restart(opts.seed);
 
@@ -148,8 +153,8 @@ export function createSynthesisController(model: SynthesisModel, options: Partia
       if (history.length === 0) beginNext();
       while (!player.nextFrame(frame)) beginNext();
       if (count * 2 + 2 > trail.length) { const t = new Float64Array(trail.length * 2); t.set(trail); trail = t; }
-      trail[2 * count] = frame.root[0];
-      trail[2 * count + 1] = frame.root[2];
+      trail[2 * count] = frame.root[0]!;
+      trail[2 * count + 1] = frame.root[2]!;
       count++;
       if (target && reachedAt === null) {
         const d = distance()!;
@@ -167,6 +172,7 @@ export function createSynthesisController(model: SynthesisModel, options: Partia
     get time_s() { return count > 0 ? (count - 1) / fps : 0; },
     currentPath: () => history[history.length - 1] ?? null,
     played: () => history,
+    addedTurnDeg: () => history.reduce((s, p) => s + Math.abs(p.turnDeg), 0),
     transitionMatrix() {
       return { n: model.paths.length, P: transitionMatrix(model, walk.situation(), walk.options) };
     },

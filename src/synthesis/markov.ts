@@ -7,7 +7,8 @@
  * target by ℓ more weigh e times less.
  *
  * Modes: `target` steers; `random` is the plain random walk on the graph (E = 1, no turn); `hold`
- * steers toward where the figure stands (f(t) = 0), so it keeps to still paths where it has any.
+ * aims at where the figure stands (f(t) = 0) and keeps to still paths (dwells) where the row
+ * has any.
  */
 import { drawIndex, type Random } from './random';
 import { endPose, onFloor, type FloorPose } from './floor';
@@ -77,8 +78,13 @@ export function markovWeight(model: SynthesisModel, i: number | null, j: number,
   const e = endPose(p, turn, followingStart(model, i, j, s.pose));
   const gx = e.x - s.pose.x;
   const gz = e.z - s.pose.z;
-  return { logE: -beta * ((gx - f[0]) ** 2 + (gz - f[1]) ** 2), turn };
+  const logE = -beta * ((gx - f[0]) ** 2 + (gz - f[1]) ** 2);
+  // Hold: a still path (a dwell) wherever the row has one, else the one that moves least.
+  return { logE: s.mode === 'hold' && !p.still ? logE - HOLD_PENALTY : logE, turn };
 }
+
+/** ln E taken off every moving path in hold mode: e⁻²⁰ ≈ 2·10⁻⁹, so a dwell is all but certain when there is one. */
+const HOLD_PENALTY = 20;
 
 /** Row `current` of P (null: the first path, drawn from all paths by the same weights). */
 export function transitionRow(model: SynthesisModel, current: number | null, s: Situation, o: MarkovOptions): TransitionRow {

@@ -8,7 +8,11 @@
 import { qaxis, qmul, readQuat, writeQuat, type Quat } from '../mocap/quat';
 import { angularStep, axisAngle, decayAt, ease, offsetDecay, slerpInto, type OffsetDecay } from './blend';
 import { Placement } from './floor';
+import { footJoints, lowestJoint } from './feet';
+import { jointPositions } from '../mocap/kinematics';
+import type { Clip } from '../mocap/types';
 import type { PlannedPath } from './markov';
+import { TRACK } from './paths';
 import type { SynthesisModel } from './model';
 
 export type BlendMethod = 'inertial' | 'slerp' | 'cut';
@@ -19,7 +23,7 @@ export interface PlayOptions {
   blendWindow_s: number;
 }
 
-export const DEFAULT_PLAY: Readonly<PlayOptions> = Object.freeze({ blend: 'inertial', blendWindow_s: 0.25 });
+export const DEFAULT_PLAY: Readonly<PlayOptions> = Object.freeze({ blend: 'slerp', blendWindow_s: 0.05 });
 
 /** One synthesized frame, in the recording's joints. */
 export interface SynthesisFrame {
@@ -67,6 +71,13 @@ export class PathPlayer {
   // Cross-fade: the path being faded out, played on past its end.
   private fadeFrom: { table: Float64Array; end: number; dir: number } | null = null;
   private local: Float64Array;
+  /** The last frame as shown (rotations with the heading), for the foot lock's forward kinematics. */
+  private shown: Float64Array;
+  /** One-frame clip over `shown` and a root position: where the feet of a shown frame are. */
+  private readonly probe: Clip;
+  private readonly feet: [number[], number[]];
+  /** Foot lock (docs/synthesis.md §5.2): the joint held, the side, where it stands, and how strongly it is still held. */
+  private lock: { joint: number; side: number; x: number; z: number } | null = null;
 
   constructor(model: SynthesisModel, options: Partial<PlayOptions> = {}) {
     this.model = model;
@@ -74,6 +85,18 @@ export class PathPlayer {
     this.nj = model.source.clip.joints.length;
     this.window = Math.max(1, Math.round(this.options.blendWindow_s * model.source.clip.fps));
     this.local = new Float64Array(this.nj * 4);
+    this.shown = new Float64Array(this.nj * 4);
+    const clip = model.source.clip;
+    this.probe = { ...clip, nFrames: 1, rotations: this.shown, rootPosition: new Float64Array(3), frameNumbers: Int32Array.of(1) };
+    this.feet = footJoints(clip);
+  }
+
+  /** World positions (metres) of the joints of the frame in `shown` with the root at x, y, z (metres). */
+  private feetOf(x: number, y: number, z: number): Float32Array {
+    const s = this.model.source.clip.metresPerUnit;
+    const r = this.probe.rootPosition;
+    r[0] = x / s; r[1] = y / s; r[2] = z / s;
+    return jointPositions(this.probe, 0);
   }
 
   /** Starts a planned path; it continues from the end of the previous one. */
@@ -87,7 +110,20 @@ export class PathPlayer {
     this.yDecay = null;
     this.rootDecay = null;
     this.fadeFrom = null;
+    this.lock = null;
     if (this.played === 0 || this.options.blend === 'cut') return;
+    // Foot lock: the foot the old path ends standing on stays where it stands while the blend
+    // changes the pose; the root moves instead (the placement already puts the new path's foot there).
+    if (prev) {
+      const e = prev.track.length - TRACK;
+      const side = prev.track[e + 8]! > prev.track[e + 5]! ? 1 : 0;
+      // The same foot the placement kept (markov.ts followingStart); held when either path stands on it.
+      if (prev.track[e + 5 + 3 * side]! > 0 && Math.max(prev.track[e + 5 + 3 * side]!, path.track[5 + 3 * side]!) > 0.5) {
+        const pos = this.feetOf(this.lastX, this.lastY, this.lastZ);
+        const joint = lowestJoint(pos, this.nj, 0, this.feet[side]!);
+        if (joint >= 0) this.lock = { joint, side, x: pos[joint * 3]!, z: pos[joint * 3 + 2]! };
+      }
+    }
     // The placement keeps the feet where they were; the root is carried from where it was onto it.
     this.rootOffset = [this.lastX - plan.start.x, this.lastZ - plan.start.z];
     this.rootDecay = offsetDecay(Math.hypot(...this.rootOffset), 0, this.window);
@@ -122,12 +158,17 @@ export class PathPlayer {
         const wNew = angularStep(table, (f0 * nj + j) * 4, table, (f1 * nj + j) * 4);
         v0 = axis[0] * (wPrev[0] - wNew[0]) + axis[1] * (wPrev[1] - wNew[1]) + axis[2] * (wPrev[2] - wNew[2]);
       }
-      this.decays.push(offsetDecay(angle, process.env.NOV ? 0 : v0, this.window));
+      this.decays.push(offsetDecay(angle, v0, this.window));
     }
     const y0 = this.lastY - source.state.rootY[f0]!;
     const vy = hasVelocity ? (this.lastY - this.beforeY) - (source.state.rootY[f1]! - source.state.rootY[f0]!) : 0;
     this.ySign = y0 < 0 ? -1 : 1;
     this.yDecay = offsetDecay(Math.abs(y0), this.ySign * vy, this.window);
+  }
+
+  /** Where the current path's root stands on the floor now (its placement, with what a foot lock added). */
+  placed(): { x: number; z: number } | null {
+    return this.place ? { x: this.place.x, z: this.place.z } : null;
   }
 
   /** Writes the next frame of the current path into `out`; false when the path has no frames left. */
@@ -185,9 +226,29 @@ export class PathPlayer {
     out.rotations.set(local);
     const r = source.root * 4;
     writeQuat(out.rotations, r, qmul(qaxis(1, place.heading), readQuat(local, r)));
-    out.root[0] = place.x + carry * this.rootOffset[0];
+    this.shown.set(out.rotations);
+    out.root[0] = place.x;
     out.root[1] = y;
-    out.root[2] = place.z + carry * this.rootOffset[1];
+    out.root[2] = place.z;
+    const lock = this.lock;
+    if (lock && k > 0) {
+      // Held while the blend changes the pose and the new path keeps that foot on the floor;
+      // then the offset it needed stays in the placement (no glide back: a gliding root drags
+      // both feet), and the walk plans on from where the figure really is.
+      const pos = this.feetOf(place.x, y, place.z);
+      const ex = lock.x - pos[lock.joint * 3]!;
+      const ez = lock.z - pos[lock.joint * 3 + 2]!;
+      out.root[0] += ex;
+      out.root[2] += ez;
+      if (!(path.track[TRACK * k + 5 + 3 * lock.side]! > 0.5) || !blending) {
+        place.x += ex;
+        place.z += ez;
+        this.lock = null;
+      }
+    } else if (!lock || k === 0) {
+      out.root[0] += carry * this.rootOffset[0];
+      out.root[2] += carry * this.rootOffset[1];
+    }
     this.lastX = out.root[0];
     this.lastZ = out.root[2];
     out.heading = place.heading;
