@@ -9,7 +9,7 @@ import { pathToFileURL } from 'node:url';
 import { parseArgs, USAGE, UsageError, type AnalyzeArgs } from './args';
 import { estimateFrames, loadAsfAmc, loadBvh, type LoadedClip } from './loadInput';
 import { encodePng } from './png';
-import { InputError } from '../mocap/errors';
+import { reportFailure } from './failure';
 import { rasterTriangle } from '../similarity/picture';
 import { inputNames, runCompare } from './compare';
 import { runCorpus } from './corpus';
@@ -181,13 +181,7 @@ export async function main(argv: string[]): Promise<number> {
     }
     return 0;
   } catch (e) {
-    if (e instanceof InputError) {
-      process.stderr.write(`analyze: ${e.message}\n`);
-      return 2;
-    }
-    const msg = e instanceof Error ? e.message : String(e);
-    process.stderr.write(`analyze: ${msg.split('\n')[0]}\n`);
-    return 2;
+    return reportFailure('analyze', e);
   }
 }
 

@@ -4,7 +4,7 @@
  */
 import { closeSync, createReadStream, fstatSync, openSync, readFileSync, readSync, statSync } from 'node:fs';
 import { basename } from 'node:path';
-import { parseAsf } from '../mocap/asf';
+import { parseAsf, type AsfSkeleton } from '../mocap/asf';
 import { AmcParser } from '../mocap/amc';
 import { clipFromAmc } from '../mocap/clip';
 import { parseBvh } from '../mocap/bvh';
@@ -17,6 +17,8 @@ export interface LoadedClip {
   framesInFile: number;
   /** Leading rest-pose rows trimmed (BVH). */
   trimmed: number;
+  /** The ASF skeleton (ASF/AMC input), for writing AMC on it. */
+  skeleton?: AsfSkeleton;
 }
 
 function readText(path: string): string {
@@ -54,7 +56,7 @@ export async function loadAsfAmc(asfPath: string, amcPath: string, onProgress?: 
     stream.on('end', () => resolve());
   });
   const motion = parser.finish();
-  return { clip: clipFromAmc(sk, motion, file), framesInFile: motion.nFrames, trimmed: 0 };
+  return { clip: clipFromAmc(sk, motion, file), framesInFile: motion.nFrames, trimmed: 0, skeleton: sk };
 }
 
 export function loadBvh(path: string, range: { from?: number; to?: number; trimRestPose?: boolean } = {}): LoadedClip {

@@ -49,7 +49,8 @@ export class Placement {
   x: number;
   z: number;
   heading: number;
-  private readonly rate: number;
+  /** Added turn so far (radians) at each frame of the path. */
+  private readonly bend: Float64Array;
 
   constructor(path: SynthesisPath, turn: number, start: FloorPose) {
     this.path = path;
@@ -58,7 +59,7 @@ export class Placement {
     this.x = start.x;
     this.z = start.z;
     this.heading = start.heading;
-    this.rate = path.frames.length > 1 ? turn / (path.frames.length - 1) : 0;
+    this.bend = bendSchedule(path, turn);
   }
 
   get done(): boolean {
@@ -72,23 +73,47 @@ export class Placement {
     const o = TRACK * m;
     const bx = t[o]! - t[o - TRACK]!;
     const bz = t[o + 1]! - t[o - TRACK + 1]!;
+    const before = this.bend[m - 1]!;
+    const after = this.bend[m]!;
     // The step's displacement, turned by the start heading and the bend so far (at mid-step).
-    const [dx, dz] = onFloor(this.start.heading + this.rate * (m - 0.5), bx, bz);
+    const [dx, dz] = onFloor(this.start.heading + (before + after) / 2, bx, bz);
     this.x += dx;
     this.z += dz;
-    this.heading = this.start.heading + t[o + 2]! + this.rate * m;
+    this.heading = this.start.heading + t[o + 2]! + after;
     const w = t[o + 5]! + t[o + 8]!;
-    if (this.rate !== 0 && w > 0) {
+    if (after !== before && w > 0) {
       // The bend turns the body about the feet on the floor (weighted by how firmly): that point
       // stays, the root moves.
       const sx = (t[o + 3]! * t[o + 5]! + t[o + 6]! * t[o + 8]!) / w;
       const sz = (t[o + 4]! * t[o + 5]! + t[o + 7]! * t[o + 8]!) / w;
-      const [px, pz] = onFloor(this.heading - this.rate, sx, sz);
+      const [px, pz] = onFloor(this.heading - (after - before), sx, sz);
       const [qx, qz] = onFloor(this.heading, sx, sz);
       this.x += px - qx;
       this.z += pz - qz;
     }
   }
+}
+
+/**
+ * When the added turn happens along a path: while one foot stands and the other is off the
+ * floor, as a person turns on the stance foot (with both feet down, turning the body would drag
+ * one of them); evenly over the path when it never stands on one foot. Cumulative, per frame.
+ */
+export function bendSchedule(path: SynthesisPath, turn: number): Float64Array {
+  const n = path.frames.length;
+  const out = new Float64Array(n);
+  if (turn === 0 || n < 2) return out;
+  const t = path.track;
+  const u = new Float64Array(n);
+  let sum = 0;
+  for (let k = 1; k < n; k++) {
+    const l = t[TRACK * k + 5]!;
+    const r = t[TRACK * k + 8]!;
+    u[k] = Math.abs(l - r) * Math.max(l, r);
+    sum += u[k]!;
+  }
+  for (let k = 1; k < n; k++) out[k] = out[k - 1]! + turn * (sum > 1e-6 ? u[k]! / sum : 1 / (n - 1));
+  return out;
 }
 
 /** The floor pose at the end of `path` played from `start` with the added turn `turn`. */

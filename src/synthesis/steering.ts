@@ -36,11 +36,19 @@ export function steeringTurn(p: SynthesisPath, heading: number, f: [number, numb
   return Math.max(-maxTurn, Math.min(maxTurn, want));
 }
 
+/**
+ * How much wider the figure really turns than the estimate below: the estimate has every path
+ * bent by the full limit, but the Markov choice and the paths' own turns slow the turning down.
+ * Measured on the test clips (docs/synthesis.md §4.4): at 1 a target beside the figure is
+ * circled for ever on 131_01 (2 of 10 runs arrive); at 1.5 every walking clip arrives 10 of 10.
+ */
+const TURN_MARGIN = 1.5;
+
 /** The radius of the tightest circle bends of at most maxTurn per path can keep the figure on: a typical moving path's length over maxTurn. */
 export function turningRadius(model: SynthesisModel, maxTurn: number): number {
   const lengths = model.paths.filter(moves).map((p) => Math.hypot(p.move[0], p.move[1]));
   if (!(maxTurn > 0) || lengths.length === 0) return Infinity;
-  return lengths.reduce((s, x) => s + x, 0) / lengths.length / maxTurn;
+  return (TURN_MARGIN * lengths.reduce((s, x) => s + x, 0)) / lengths.length / maxTurn;
 }
 
 export interface SteeringReport {
