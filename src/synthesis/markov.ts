@@ -1,5 +1,5 @@
 /**
- * The Markov controller of thesis 4.4 (docs/synthesis.md §4). Path adjacency δ(m_i, n_j); the
+ * The Markov controller (docs/conventions.md §9, docs/synthesis.md §4). Path adjacency δ(m_i, n_j); the
  * transition matrix P_ij = E(j) δ(m_i, n_j) / Σ_k E(k) δ(m_i, n_k) with Markov weights
  * E(j) = exp(−β_m |f(α_j) − f(t)|²): the path feature f(α_j) = Δx_j turned to the figure's
  * heading (and bent by its steering turn), the workspace feature f(t) = x_target − x(t).
