@@ -12,7 +12,7 @@ import { writeFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { bodyState } from '../mocap/state';
 import {
-  buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, floorHeight, footSkate, frameJumps, pathSteps,
+  buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, floorHeight, footSkate, maxTransitionJumpDeg, pathSteps,
   recordSynthesis, sourceMaxJumpDeg, steeringReport, synthesisSource, writeAmc, writeBvh,
 } from '../synthesis/index';
 import { reportFailure } from './failure';
@@ -108,10 +108,6 @@ export async function runSynthesize(args: SynthesizeArgs): Promise<{ report: Syn
   c.setTarget(args.target[0], args.target[1]);
   const rec = recordSynthesis(c, { seconds: args.seconds });
   const out = rec.clip;
-  const played = bodyState(out);
-  const jumps = frameJumps(played.psi as Float64Array, played.joints.length);
-  let maxJump = 0;
-  for (const f of rec.transitions) for (let k = f - 1; k <= f + 1; k++) if (k > 0 && k < jumps.length) maxJump = Math.max(maxJump, jumps[k]!);
   const floor = floorHeight(clip);
   const names = new Map(model.states.map((s) => [s.id, s.name]));
   const fileFrame = (i: number) => clip.frameNumbers[i]!;
@@ -126,7 +122,7 @@ export async function runSynthesize(args: SynthesizeArgs): Promise<{ report: Syn
     reached: status.reached,
     timeToTarget_s: status.timeToTarget_s,
     finalDistance_m: status.distance_m ?? Math.hypot(args.target[0] - args.start[0], args.target[1] - args.start[1]),
-    maxTransitionJumpDeg: maxJump,
+    maxTransitionJumpDeg: maxTransitionJumpDeg(out, rec.transitions),
     sourceMaxJumpDeg: sourceMaxJumpDeg(model),
     footSkate: footSkate(out, { floorY: floor }),
     sourceFootSkate: footSkate(clip, { floorY: floor }, pathSteps(model)),

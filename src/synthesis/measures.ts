@@ -8,6 +8,7 @@ import type { Clip } from '../mocap/types';
 import { jointPositions } from '../mocap/kinematics';
 import { footJoints, floorHeight, lowestJoint } from './feet';
 import type { SynthesisModel } from './model';
+import { bodyState } from '../mocap/state';
 
 /** Per frame f ≥ 1: the largest angle (degrees) any joint of Ψ turns from frame f − 1 (0 at f = 0). */
 export function frameJumps(psi: Float64Array, joints: number): Float64Array {
@@ -24,6 +25,18 @@ export function frameJumps(psi: Float64Array, joints: number): Float64Array {
     out[f] = (worst * 180) / Math.PI;
   }
   return out;
+}
+
+/**
+ * The largest per-frame jump (degrees) of a synthesized clip over the frames around each
+ * transition (`transitions`: the frames at which paths start).
+ */
+export function maxTransitionJumpDeg(clip: Clip, transitions: readonly number[]): number {
+  const st = bodyState(clip);
+  const jumps = frameJumps(st.psi as Float64Array, st.joints.length);
+  let worst = 0;
+  for (const f of transitions) for (let k = f - 1; k <= f + 1; k++) if (k > 0 && k < jumps.length) worst = Math.max(worst, jumps[k]!);
+  return worst;
 }
 
 /** Clip frames f whose step from f − 1 lies inside one of the model's paths (playing order is irrelevant). */

@@ -13,7 +13,7 @@ import type { Clip } from '../../src/mocap/types';
 import { graphOfClip } from '../../src/cli/synthesisGraph';
 import { asfFor } from '../../bench/graphData';
 import {
-  buildSynthesisModel, createSynthesisController, floorHeight, footSkate, frameJumps, pathSteps, recordSynthesis,
+  buildSynthesisModel, createSynthesisController, floorHeight, footSkate, maxTransitionJumpDeg, pathSteps, recordSynthesis,
   sourceMaxJumpDeg, synthesisSource, type ControllerOptions, type SynthesisModel, type SynthesisRecording,
 } from '../../src/synthesis';
 import { DATA_DIR, readData } from '../dataDir';
@@ -78,11 +78,7 @@ export function drive(model: SynthesisModel, target: [number, number], options: 
 
 /** The largest per-frame joint-angle jump (degrees) over the frames around each transition of a drive. */
 export function transitionJump(rec: SynthesisRecording): number {
-  const st = bodyState(rec.clip);
-  const jumps = frameJumps(st.psi as Float64Array, st.joints.length);
-  let worst = 0;
-  for (const f of rec.transitions) for (let k = f - 1; k <= f + 1; k++) if (k > 0 && k < jumps.length) worst = Math.max(worst, jumps[k]!);
-  return worst;
+  return maxTransitionJumpDeg(rec.clip, rec.transitions);
 }
 
 /** The source's own measures over its kept paths: the largest jump, and foot skating on its floor. */

@@ -257,3 +257,36 @@ describeData('real walking: steering needs the turn limit', () => {
     expect(steeringReport(model, 15, 30).canSteer).toBe(true);
   });
 });
+
+describe('the controller a page panel drives', () => {
+  const { model, clip } = material('walking-turns');
+
+  it('plays frames by time, shows its path, P and the current row, the trail and a status line', () => {
+    const c = createSynthesisController(model, { seed: 1, maxTurnDeg: 0 });
+    expect(c.status().text).toBe('no target');
+    c.setTarget(0.3, 3);
+    expect(c.status().text).toBe('ready');
+    c.advance(1);
+    expect(c.frames).toBe(clip.fps);
+    expect(c.trail().length).toBe(2 * c.frames);
+    const now = c.currentPath()!;
+    expect(now).not.toBeNull();
+    const row = c.currentRow();
+    expect(row.reduce((a, b) => a + b, 0)).toBeCloseTo(1, 12);
+    row.forEach((p, j) => { if (p > 0) expect(model.paths[j]!.from).toBe(now.path.to); });
+    const { n, P } = c.transitionMatrix();
+    expect(n).toBe(model.paths.length);
+    for (let i = 0; i < n; i++) expect(P.subarray(i * n, (i + 1) * n).reduce((a, b) => a + b, 0)).toBeCloseTo(1, 9);
+    expect(c.status().text).toMatch(/^still walking \(distance \d+\.\d m\)$/);
+    while (!c.status().reached && c.time_s < 30) c.advance(0.5);
+    expect(c.status().text).toMatch(/^reached target in \d+\.\d s \(\d+ paths?\)$/);
+    const [x, z] = [c.trail().at(-2)!, c.trail().at(-1)!];
+    expect(Math.hypot(x - 0.3, z - 3)).toBeLessThan(1.5);
+  });
+
+  it('refuses a target that is not two finite numbers, and a length scale that is not positive', () => {
+    const c = createSynthesisController(model);
+    expect(() => c.setTarget(Number.NaN, 1)).toThrow(/finite/);
+    expect(() => c.setLengthScale(0)).toThrow(/positive/);
+  });
+});
