@@ -10,9 +10,10 @@ import { parseAmc } from '../../src/mocap/amc';
 import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState } from '../../src/mocap/state';
-import { footSkate, writeAmc, writeBvh } from '../../src/synthesis';
+import { buildSynthesisModel, footSkate, synthesisSource, writeAmc, writeBvh } from '../../src/synthesis';
+import { graphOfClip } from '../../src/cli/synthesisGraph';
 import { drive, material, sourceMeasures, targetOf, transitionJump, type Drive } from './synthesis-fixtures';
-import { describeData } from '../dataDir';
+import { describeData, readData } from '../dataDir';
 
 const RUNS = 5;
 
@@ -75,6 +76,28 @@ describe('the synthesiser\'s walk with turns, the pure controller (no added turn
     const a = bodyState(d.rec.clip);
     const b = bodyState(back);
     expect(b.joints).toEqual(a.joints);
+    let worst = 0;
+    for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(a.psi[k]! - b.psi[k]!));
+    expect(worst).toBeLessThan(1e-6);
+    for (let k = 0; k < a.rootXZ.length; k++) expect(Math.abs(a.rootXZ[k]! - b.rootXZ[k]!)).toBeLessThan(1e-6);
+  });
+});
+
+describe('the synthesiser\'s walk with turns, with the default turn limit', () => {
+  checkClip('walking-turns', 15);
+});
+
+describeData('a BVH recording (16_15, Daz release) drives and writes BVH that reads back', () => {
+  it('keeps its own hierarchy: Ψ and the root track of the written file equal the played frames to 1e-6', () => {
+    const src = parseBvh(readData('cmu', 'bvh', '16_15.daz.bvh'), '16_15.daz.bvh').clip;
+    const state = bodyState(src);
+    const model = buildSynthesisModel(synthesisSource(src, state), graphOfClip(src, state));
+    const d = drive(model, [1, 2], { seed: 1 }, 4);
+    const back = parseBvh(writeBvh(d.rec.clip), 'synthesized.bvh').clip;
+    expect(back.nFrames).toBe(d.rec.clip.nFrames);
+    expect(back.joints.map((j) => j.name)).toEqual(src.joints.map((j) => j.name));
+    const a = bodyState(d.rec.clip);
+    const b = bodyState(back);
     let worst = 0;
     for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(a.psi[k]! - b.psi[k]!));
     expect(worst).toBeLessThan(1e-6);
