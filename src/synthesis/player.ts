@@ -1,9 +1,9 @@
 /**
  * Turns the walk's planned paths into frames (docs/synthesis.md §5): each path's frames, placed
  * on the floor where the last one ended, its rotations taken from the recording (mirrored for a
- * mirrored path), and the transition smoothed over a short window — a slerp cross-fade (default, chosen by
- * measurement: docs/synthesis.md §5.2), inertialisation,
- * a slerp cross-fade, or a cut. The root's place and heading come straight from the placement:
+ * mirrored path), and the transition smoothed over a short window — a slerp cross-fade (the
+ * default, chosen by measurement: docs/synthesis.md §5.2), inertialisation, or a cut, with the
+ * standing foot locked while the pose blends. The root's place and heading come straight from the placement:
  * they are continuous by construction.
  */
 import { qaxis, qmul, readQuat, writeQuat, type Quat } from '../mocap/quat';
