@@ -57,9 +57,11 @@ describe('hosting under vite preview (npm run preview)', () => {
     s = await openBrowser({ width: 1280, height: 720 });
   }, 90_000);
   afterAll(async () => {
-    expect(s.problems).toEqual([]);
-    await s.close();
-    await preview.close();
+    // Both closed before anything is checked: a failed check must not leave a server running.
+    const problems = s?.problems ?? [];
+    await s?.close();
+    await preview?.close();
+    expect(problems).toEqual([]);
   });
 
   it('serves the script and stylesheet with Vary: Origin (what the service worker must match past)', async () => {

@@ -78,7 +78,9 @@ async function freePort(): Promise<number> {
 export async function servePreview(dist: string, timeoutMs = 60_000): Promise<{ url: string; close(): Promise<void> }> {
   const port = await freePort();
   const vite = join(PROJECT_ROOT, 'node_modules', 'vite', 'bin', 'vite.js');
-  const child = spawn(process.execPath, [vite, 'preview', '--outDir', dist, '--host', '127.0.0.1', '--port', String(port), '--strictPort'], {
+  const child = spawn(process.execPath, [vite, 'preview', '--outDir', dist, '--host', '127.0.0.1', '--port', String(port), '--strictPort',
+    // Another preview of the same project (a parallel run) is no reason to stop.
+    '--bypass-lock'], {
     cwd: PROJECT_ROOT, stdio: ['ignore', 'pipe', 'pipe'],
   });
   let out = '';
