@@ -1,0 +1,159 @@
+/**
+ * The gesture pipeline for one frame (docs/gestures.md §1): face → skin learnt from the face →
+ * forearm blobs → particle features → Ψ. Built for the vision worker: one instance per frame
+ * size holds its opencv Mats and the face tracker, and process() takes RGBA bytes. The result
+ * is plain data (structured-clone friendly) with what the overlays draw: face boxes, the blobs'
+ * ellipses, α⃗ and η⃗.
+ */
+import type { Cv } from '../camera/cvMask';
+import { BlobFinder, type ArmBlob, type BlobOptions } from './blobs';
+import { FaceDetector, type FaceBox, type FaceDetectorOptions } from './faces';
+import { gestureState, particleFeatures, scalesFromFace, type GestureScales, type ParticleFeatures } from './particles';
+import { faceCentre, SkinSegmenter, type SkinGaussian, type SkinOptions } from './skin';
+
+/** Why a frame has no state, or that it has one. */
+export type GestureStatus = 'ok' | 'no-face' | 'no-skin' | 'no-arms';
+
+export interface GestureFrame {
+  width: number;
+  height: number;
+  status: GestureStatus;
+  /** One sentence for the panel: what was found, or why the particles wait. */
+  message: string;
+  /** All faces found (largest first); `face` is the one used. */
+  faces: FaceBox[];
+  face: FaceBox | null;
+  /** True when the face came from tracking rather than a full detection. */
+  tracked: boolean;
+  /** The forearm blobs (0–2), largest first. */
+  blobs: ArmBlob[];
+  /** Face centre in the y-up frame. */
+  faceCentre: [number, number] | null;
+  scales: GestureScales | null;
+  features: ParticleFeatures | null;
+  /** Ψ (15 numbers) when status is 'ok'. */
+  psi: number[] | null;
+  skin: SkinGaussian | null;
+  /** Milliseconds per stage. */
+  timings: { face: number; skin: number; blobs: number; state: number };
+}
+
+export interface GesturePipelineOptions {
+  face: Partial<FaceDetectorOptions>;
+  skin: Partial<SkinOptions>;
+  blobs: Partial<BlobOptions>;
+  /** Run a full face detection on every frame (stills) instead of tracking between detections (video). */
+  detectEveryFrame: boolean;
+}
+
+function describeFaces(n: number): string {
+  return n > 1 ? `${n} faces: using the larger` : 'face found';
+}
+
+/* eslint-disable @typescript-eslint/no-explicit-any */
+export class GesturePipeline {
+  readonly width: number;
+  readonly height: number;
+  private readonly cv: Cv;
+  private readonly detector: FaceDetector;
+  readonly skin: SkinSegmenter;
+  readonly blobFinder: BlobFinder;
+  private readonly grey: any;
+  private readonly detectEveryFrame: boolean;
+
+  constructor(cv: Cv, classifier: unknown, width: number, height: number, options: Partial<GesturePipelineOptions> = {}) {
+    this.cv = cv;
+    this.width = width;
+    this.height = height;
+    this.detector = new FaceDetector(cv, classifier, options.face);
+    this.skin = new SkinSegmenter(cv, width, height, options.skin);
+    this.blobFinder = new BlobFinder(cv, width, height, options.blobs);
+    this.grey = new cv.Mat(height, width, cv.CV_8UC1);
+    this.detectEveryFrame = options.detectEveryFrame ?? false;
+  }
+
+  /** Forget the tracked face (a new scene or camera). */
+  reset(): void {
+    this.detector.reset();
+  }
+
+  /**
+   * One frame. With `knownFace` the detector is skipped and that box is used (a caller that
+   * tracks faces itself, or tests that need an exact box).
+   */
+  process(rgba: ArrayLike<number>, knownFace?: FaceBox): GestureFrame {
+    const cv = this.cv;
+    const t0 = performance.now();
+    this.skin.setFrame(rgba);
+    let faces: FaceBox[];
+    let face: FaceBox | null;
+    let tracked = false;
+    if (knownFace) {
+      faces = [knownFace];
+      face = knownFace;
+    } else {
+      cv.cvtColor(this.skin.rgbMat, this.grey, cv.COLOR_RGB2GRAY);
+      const accept = (b: FaceBox) => this.skin.skinLike(faceCentre(b, this.width, this.height));
+      const r = this.detectEveryFrame ? this.detector.detect(this.grey, accept) : this.detector.track(this.grey, accept);
+      faces = r.faces;
+      face = r.face;
+      tracked = r.tracked;
+    }
+    const t1 = performance.now();
+    const frame: GestureFrame = {
+      width: this.width,
+      height: this.height,
+      status: 'no-face',
+      message: 'no face in view: the particles wait for a face',
+      faces,
+      face,
+      tracked,
+      blobs: [],
+      faceCentre: null,
+      scales: null,
+      features: null,
+      psi: null,
+      skin: null,
+      timings: { face: t1 - t0, skin: 0, blobs: 0, state: 0 },
+    };
+    if (!face) return frame;
+
+    if (!this.skin.fit(faceCentre(face, this.width, this.height))) {
+      frame.status = 'no-skin';
+      frame.message = `${describeFaces(faces.length)}, but its centre is too dark to learn skin from`;
+      frame.timings.skin = performance.now() - t1;
+      return frame;
+    }
+    this.skin.segment();
+    frame.skin = this.skin.model;
+    const t2 = performance.now();
+    frame.timings.skin = t2 - t1;
+
+    frame.blobs = this.blobFinder.find(this.skin.mask, face, faces.filter((f) => f !== face));
+    const t3 = performance.now();
+    frame.timings.blobs = t3 - t2;
+    const fc: [number, number] = [face.x + face.width / 2, this.height - (face.y + face.height / 2)];
+    frame.faceCentre = fc;
+    if (frame.blobs.length < 2) {
+      frame.status = 'no-arms';
+      frame.message = `${describeFaces(faces.length)}; ${frame.blobs.length === 0 ? 'no forearm' : 'one forearm'} found, two needed`;
+      return frame;
+    }
+    const scales = scalesFromFace(face.width);
+    const features = particleFeatures(frame.blobs[0]!.moments, frame.blobs[1]!.moments, fc[0], fc[1]);
+    frame.scales = scales;
+    frame.features = features;
+    frame.psi = Array.from(gestureState(features, scales));
+    frame.status = 'ok';
+    frame.message = `${describeFaces(faces.length)}; two forearms`;
+    frame.timings.state = performance.now() - t3;
+    return frame;
+  }
+
+  delete(): void {
+    this.detector.delete();
+    this.skin.delete();
+    this.blobFinder.delete();
+    this.grey.delete();
+  }
+}

@@ -1,0 +1,57 @@
+/**
+ * Semaphore templates (docs/gestures.md §7): each symbol of the alphabet rendered from the
+ * Vitruvian model on a plain background and taken through the same pipeline as camera frames
+ * (face detection included), so that templates and live states share every step.
+ */
+import { GESTURE_STATE_LENGTH, mirrorGestureState } from './particles';
+import type { GesturePipeline } from './pipeline';
+import { Raster, type Rgb } from './paint';
+import { SEMAPHORE, type SemaphoreSymbol } from './semaphore';
+import { bodyExtent, renderBody, VITRUVIAN, type BodyModel } from './vitruvian';
+
+export interface SemaphoreTemplate {
+  symbol: SemaphoreSymbol;
+  psi: Float64Array;
+  /** Ψ* of the template: a frame near it is this symbol seen in a mirror. */
+  mirrored: Float64Array;
+}
+
+/** Background of the template renders: a plain light grey. */
+export const TEMPLATE_BACKGROUND: Rgb = [190, 195, 200];
+
+/**
+ * Renders every symbol (A–Z, numerals, cancel, rest) at the centre of a frame of the
+ * pipeline's size, the head sized to fit the raised arms. Throws when a render yields no
+ * state: the templates must be complete.
+ */
+export function buildSemaphoreTemplates(pipeline: GesturePipeline, model: BodyModel = VITRUVIAN): SemaphoreTemplate[] {
+  const { width, height } = pipeline;
+  const ext = bodyExtent(model);
+  const head = Math.floor(Math.min((0.9 * height) / (ext.up + ext.down), (0.9 * width) / (2 * ext.half)));
+  const raster = new Raster(width, height);
+  const out: SemaphoreTemplate[] = [];
+  for (const pose of SEMAPHORE) {
+    raster.fill(TEMPLATE_BACKGROUND);
+    renderBody(raster, model, { x: width / 2, y: height / 2 - ((ext.up - ext.down) / 2) * head, head, right: pose.right, left: pose.left });
+    pipeline.reset();
+    const frame = pipeline.process(raster.rgba);
+    if (!frame.psi) throw new Error(`templates: the ${pose.symbol} render gave no state (${frame.message})`);
+    const psi = Float64Array.from(frame.psi);
+    out.push({ symbol: pose.symbol, psi, mirrored: mirrorGestureState(psi) });
+  }
+  pipeline.reset();
+  return out;
+}
+
+/** Templates as plain numbers (to cache or send to another thread) and back. */
+export function templatesToJson(t: readonly SemaphoreTemplate[]): { symbol: SemaphoreSymbol; psi: number[] }[] {
+  return t.map((x) => ({ symbol: x.symbol, psi: Array.from(x.psi) }));
+}
+
+export function templatesFromJson(json: readonly { symbol: SemaphoreSymbol; psi: readonly number[] }[]): SemaphoreTemplate[] {
+  return json.map((x) => {
+    if (x.psi.length !== GESTURE_STATE_LENGTH) throw new RangeError(`templates: ${x.symbol} has ${x.psi.length} numbers, Ψ has ${GESTURE_STATE_LENGTH}`);
+    const psi = Float64Array.from(x.psi);
+    return { symbol: x.symbol, psi, mirrored: mirrorGestureState(psi) };
+  });
+}
