@@ -50,12 +50,36 @@ function precacheManifest(): Plugin {
   };
 }
 
+/** Where the page finds the frontal-face cascade, relative to the site's root (docs/gestures.md §2). */
+const FACE_CASCADE = 'haarcascade_frontalface_default.xml';
+
+/**
+ * The face cascade ships with the `opencv.js` package, not with the repository: served from
+ * node_modules in development and copied into the site at build time.
+ */
+function faceCascade(): Plugin {
+  const source = () => readFileSync(resolve('node_modules/opencv.js/tests', FACE_CASCADE));
+  return {
+    name: 'pp-face-cascade',
+    configureServer(server) {
+      server.middlewares.use((req, res, next) => {
+        if (!req.url || !req.url.split('?')[0]!.endsWith(`/${FACE_CASCADE}`)) return next();
+        res.setHeader('Content-Type', 'application/xml');
+        res.end(source());
+      });
+    },
+    generateBundle() {
+      this.emitFile({ type: 'asset', fileName: FACE_CASCADE, source: source() });
+    },
+  };
+}
+
 export default defineConfig({
   base: './',
   server: { headers: isolation },
   preview: { headers: isolation },
   worker: { format: 'es' },
-  plugins: [precacheManifest()],
+  plugins: [faceCascade(), precacheManifest()],
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 12_000,

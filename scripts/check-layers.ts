@@ -21,9 +21,9 @@ import { fileURLToPath } from 'node:url';
 import ts from 'typescript';
 
 /** The layers, lowest first: each may import itself and those before it. */
-export const LAYERS = ['lib', 'mocap', 'similarity', 'graph', 'camera', 'app', 'views', 'main'] as const;
+export const LAYERS = ['lib', 'mocap', 'similarity', 'graph', 'synthesis', 'camera', 'gestures', 'app', 'views', 'main'] as const;
 /** The layers workers and Node-only code may build on. */
-const DOMAIN = new Set<string>(['lib', 'mocap', 'similarity', 'graph', 'camera']);
+const DOMAIN = new Set<string>(['lib', 'mocap', 'similarity', 'graph', 'synthesis', 'camera', 'gestures']);
 const DRAWING = new Set(['d3', 'three']);
 const NODE_BUILTINS = new Set(builtinModules.flatMap((m) => [m, `node:${m}`]));
 

@@ -7,7 +7,7 @@
 import { writeFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { loadFaceCascade } from '../gestures/faces';
-import { loadOpencvNode, readFaceCascade } from '../gestures/node';
+import { loadOpencvNode, readFaceCascade } from '../node/gesturesNode';
 import { gestureOverlay } from '../gestures/overlay';
 import { GesturePipeline, type GestureFrame } from '../gestures/pipeline';
 import { readSemaphore, type SemaphoreReading } from '../gestures/recogniser';

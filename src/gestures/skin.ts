@@ -190,8 +190,6 @@ export class SkinSegmenter {
     const my = s.sy / s.n;
     const sat = Math.hypot(mx, my);
     const hue = (Math.atan2(my, mx) * 180) / Math.PI;
-    const spread = Math.sqrt(Math.max(0, s.sxx / s.n - mx * mx + s.syy / s.n - my * my));
-    if (process.env.DBG) console.log('skinLike', JSON.stringify(region), sat.toFixed(3), hue.toFixed(1), spread.toFixed(3));
     return sat >= 0.08 && sat <= 0.75 && hue >= -35 && hue <= 70;
   }
 

@@ -104,15 +104,13 @@ function bump(u: number, v: number, cu: number, cv: number, su: number, sv: numb
  * darker towards the sides and under the chin, dark brows, sockets, eyes, the shadow under
  * the nose and the mouth, a light bridge and cheeks. Negative above the hairline (hair).
  */
-const FS = (process.env.FS ?? '1,1,1,1').split(',').map(Number);
 function faceShading(u: number, v: number): number {
   if (v > 0.72 - 0.25 * u * u) return -1;
   const eyes = 0.12;
-  const [side, sock, eye, brow] = FS as [number, number, number, number];
-  let k = 1 - side * 0.3 * Math.abs(u) ** 3 - 0.25 * Math.max(0, -v - 0.55);
-  k -= sock * 0.6 * (bump(u, v, -0.4, eyes, 0.22, 0.13) + bump(u, v, 0.4, eyes, 0.22, 0.13));
-  k -= eye * 0.9 * (bump(u, v, -0.4, eyes, 0.12, 0.05) + bump(u, v, 0.4, eyes, 0.12, 0.05));
-  k -= brow * 0.8 * (bump(u, v, -0.42, eyes + 0.24, 0.22, 0.045) + bump(u, v, 0.42, eyes + 0.24, 0.22, 0.045));
+  let k = 1 - 0.3 * Math.abs(u) ** 3 - 0.25 * Math.max(0, -v - 0.55);
+  k -= 0.6 * (bump(u, v, -0.4, eyes, 0.22, 0.13) + bump(u, v, 0.4, eyes, 0.22, 0.13));
+  k -= 0.9 * (bump(u, v, -0.4, eyes, 0.12, 0.05) + bump(u, v, 0.4, eyes, 0.12, 0.05));
+  k -= 0.8 * (bump(u, v, -0.42, eyes + 0.24, 0.22, 0.045) + bump(u, v, 0.42, eyes + 0.24, 0.22, 0.045));
   k += 0.12 * bump(u, v, 0, -0.1, 0.08, 0.25);
   k += 0.08 * (bump(u, v, -0.45, -0.25, 0.18, 0.15) + bump(u, v, 0.45, -0.25, 0.18, 0.15));
   k -= 0.4 * bump(u, v, 0, -0.42, 0.16, 0.05);
