@@ -269,13 +269,15 @@ export class SkinSegmenter {
     if (second.n >= 20) g = gaussFrom(second);
     this.gaussian = { mean: [g.mx, g.my], covariance: g.cov, samples: second.n >= 20 ? second.n : first.n };
 
-    // The outlier class: the chroma of the whole frame (a subsample), broadened.
+    // The outlier class: the chroma of the whole frame, broadened. Every 4th row, whole rows:
+    // a subsample that a horizontal flip maps onto itself, so the mirrored frame learns the
+    // same model (docs/gestures.md §3).
     const hsv = this.hsv.data as Uint8Array;
     const t = chroma();
     const vMin = Math.round(o.minValue * 255);
     let sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, n = 0;
     for (let y = 1; y < this.height; y += 4) {
-      for (let x = 1; x < this.width; x += 4) {
+      for (let x = 0; x < this.width; x++) {
         const q = (y * this.width + x) * 3;
         if (hsv[q + 2]! < vMin) continue;
         const k = (hsv[q]! * 256 + hsv[q + 1]!) * 2;
