@@ -32,10 +32,10 @@ export interface FaceDetectorOptions {
 }
 
 export const FACE_DEFAULTS: FaceDetectorOptions = {
-  minFace: 0.075,
+  minFace: 0.05,
   maxFace: 0.9,
   scaleFactor: 1.1,
-  minNeighbors: 3,
+  minNeighbors: 4,
   redetectEvery: 10,
   trackFaceSize: 36,
   searchSpan: 2.2,

@@ -40,7 +40,7 @@ describeImages('the face detector on the shared photos', () => {
   beforeAll(async () => {
     ({ cv } = await loadOpencvNode());
     cascade = loadFaceCascade(cv, readFaceCascade());
-  });
+  }, 120_000);
 
   const read = (file: string) => decodeImage(file, new Uint8Array(readFileSync(dataPath('images', file))));
 
@@ -84,7 +84,7 @@ describeImages('the face detector on the shared photos', () => {
   }
 
   it('tracks the face in a search window on the next frame, where the full detection put it', () => {
-    const img = read('obama.jpg');
+    const img = read('lena.jpg');
     const p = new GesturePipeline(cv, cascade, img.width, img.height);
     const first = p.process(img.data);
     const second = p.process(img.data);

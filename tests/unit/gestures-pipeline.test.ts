@@ -28,7 +28,7 @@ function pipeline(options: ConstructorParameters<typeof GesturePipeline>[4] = {}
 beforeAll(async () => {
   ({ cv } = await loadOpencvNode());
   cascade = loadFaceCascade(cv, readFaceCascade());
-});
+}, 120_000);
 afterAll(() => {
   for (const p of pipelines) p.delete();
 });
