@@ -1,6 +1,6 @@
 /**
  * `npm run gestures -- --image photo.jpg --json out.json [--png overlay.png]`: one still through
- * the gesture pipeline (docs/gestures.md): faces, forearm blobs, Ψ and the nearest semaphore
+ * the gesture pipeline (docs/gestures.md §11): faces, forearm blobs, Ψ and the nearest semaphore
  * symbol with its Z. Exit code 2 with one line on stderr for a bad or unreadable image or bad
  * usage.
  */
