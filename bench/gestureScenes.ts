@@ -6,7 +6,8 @@
  * the template's with the forearms a shade off the face, and each arm 10° off its ideal angle.
  * Seeded: the same scenes every run.
  */
-import { Raster, seededRandom, type Rgb } from '../src/gestures/paint';
+import { Raster, type Rgb } from '../src/gestures/paint';
+import { mulberry32 } from '../src/mocap/synth/noise';
 import { leftArmCrosses, rightArmCrosses, semaphorePose, type SemaphoreSymbol } from '../src/gestures/semaphore';
 import { bodyExtent, renderBody, VITRUVIAN, type BodyModel, type Placement } from '../src/gestures/vitruvian';
 
@@ -131,7 +132,7 @@ export function clutter(raster: Raster, random: () => number, count = 40, skin?:
 
 /** Renders one scene (width × height, with ground-truth labels). */
 export function renderScene(spec: SceneSpec, width: number, height: number): Scene {
-  const random = seededRandom(spec.seed);
+  const random = mulberry32(spec.seed);
   const raster = new Raster(width, height, true);
   const tone = SCENE_SKIN_TONES[spec.tone]!;
   clutter(raster, random, 40, tone);

@@ -134,18 +134,6 @@ function ellipseDistance(dx: number, dy: number, c: number, s: number, rx: numbe
   return (f - 1) / g;
 }
 
-/** A seeded generator (mulberry32): the same scenes every run. */
-export function seededRandom(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
 /** A standard normal deviate (Box–Muller). */
 export function gaussian(random: () => number): number {
   const u = Math.max(random(), 1e-12);

@@ -20,7 +20,7 @@ import {
   type BlobSums,
   type ParticleFeatures,
 } from '../../src/gestures/particles';
-import { seededRandom } from '../../src/gestures/paint';
+import { mulberry32 } from '../../src/mocap/synth/noise';
 
 /** Sums of a rasterised filled ellipse (pixel centres inside), y up. */
 function ellipseSums(cx: number, cy: number, A: number, B: number, theta: number): BlobSums {
@@ -96,7 +96,7 @@ describe('one particle', () => {
 });
 
 describe('the pose state Ψ', () => {
-  const random = seededRandom(7);
+  const random = mulberry32(7);
   const samples = Array.from({ length: 200 }, () => randomFeatures(random, FACE));
 
   it('has 15 numbers, with û and ν̃ unit vectors', () => {

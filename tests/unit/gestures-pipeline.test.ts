@@ -7,7 +7,8 @@
 import { beforeAll, afterAll, describe, expect, it } from 'vitest';
 import { GESTURE_STATE_LENGTH, gestureAntiSimilarity, gestureSimilarity, gestureState, mirrorGestureState, particleFeatures, scalesFromFace } from '../../src/gestures/particles';
 import { loadFaceCascade, type FaceBox } from '../../src/gestures/faces';
-import { Raster, seededRandom } from '../../src/gestures/paint';
+import { Raster } from '../../src/gestures/paint';
+import { mulberry32 } from '../../src/mocap/synth/noise';
 import { GesturePipeline, type GestureFrame } from '../../src/gestures/pipeline';
 import { headBox, LABEL_FACE, LABEL_LEFT_FOREARM, LABEL_RIGHT_FOREARM, renderBody, VITRUVIAN } from '../../src/gestures/vitruvian';
 import type { Cv } from '../../src/camera/cvMask';
@@ -101,7 +102,7 @@ describe('the gesture pipeline on the Vitruvian model', () => {
 
   it('waits for a face when there is none, and says so', () => {
     const empty = new Raster(W, H);
-    clutter(empty, seededRandom(3));
+    clutter(empty, mulberry32(3));
     const frame = pipeline().process(empty.rgba);
     expect(frame.status).toBe('no-face');
     expect(frame.message).toMatch(/no face/);

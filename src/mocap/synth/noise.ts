@@ -4,8 +4,8 @@
  */
 import { TAU } from './math';
 
-/** Small deterministic PRNG (mulberry32). */
-function mulberry32(seed: number): () => number {
+/** Small deterministic PRNG (mulberry32): the same sequence for the same seed, everywhere. */
+export function mulberry32(seed: number): () => number {
   let s = seed >>> 0;
   return () => {
     s = (s + 0x6d2b79f5) >>> 0;
