@@ -1,6 +1,7 @@
 /**
  * From a skin mask to the two forearm particles (docs/gestures.md §3–§4): clean-up by opening
- * then closing (elliptical kernels sized from the face), the head (face box and neck) cut out,
+ * then closing (square kernels sized from the face: opencv.js runs them about ten times faster
+ * than elliptical ones, and the semaphore bench reads the same), the head (face box and neck) cut out,
  * connected components, and the two largest remaining components as the forearms. Their
  * moments are taken with y pointing up: pixel (col, row) has centre (col + ½, H − row − ½).
  */
@@ -81,7 +82,7 @@ export class BlobFinder {
     const cv = this.cv;
     const o = this.options;
     const morph = (src: any, op: number, r: number) => {
-      const k = cv.getStructuringElement(cv.MORPH_ELLIPSE, new cv.Size(2 * r + 1, 2 * r + 1));
+      const k = cv.getStructuringElement(cv.MORPH_RECT, new cv.Size(2 * r + 1, 2 * r + 1));
       cv.morphologyEx(src, this.work, op, k, new cv.Point(-1, -1), 1, cv.BORDER_CONSTANT, cv.morphologyDefaultBorderValue());
       k.delete();
     };

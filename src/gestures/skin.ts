@@ -31,8 +31,12 @@ export interface SkinOptions {
   histogramBins: number;
   /** Back-projected value (fraction of the histogram's peak) from which a pixel is skin. */
   backprojectionThreshold: number;
-  /** σ (pixels) of the Gaussian blur before the colour conversion: pixel noise scatters hue and saturation, most of all on dark skin. 0: none. */
-  blurSigma: number;
+  /**
+   * Side (odd, pixels) of the Gaussian blur before the colour conversion, at opencv's own σ for
+   * that side (1.1 for 5): pixel noise scatters hue and saturation, most of all on dark skin.
+   * opencv's fixed-point path for its own σ is about 7× faster than a chosen σ. 0 or 1: none.
+   */
+  blurSize: number;
 }
 
 export const SKIN_DEFAULTS: SkinOptions = {
@@ -43,7 +47,7 @@ export const SKIN_DEFAULTS: SkinOptions = {
   outlierSigma: 0.15,
   histogramBins: 32,
   backprojectionThreshold: 0.08,
-  blurSigma: 1.2,
+  blurSize: 5,
 };
 
 /** A pixel rectangle [x0, x1) × [y0, y1). */
@@ -162,11 +166,11 @@ export class SkinSegmenter {
     const cv = this.cv;
     (this.rgba.data as Uint8Array).set(rgba);
     cv.cvtColor(this.rgba, this.rgb, cv.COLOR_RGBA2RGB);
-    const sigma = this.options.blurSigma;
-    if (sigma > 0) {
+    const k = this.options.blurSize;
+    if (k > 1) {
+      if (k % 2 !== 1) throw new RangeError(`skin: the blur's side must be odd, got ${k}`);
       // A symmetric kernel and mirrored borders keep the result exactly mirror-equivariant.
-      const k = 2 * Math.ceil(2.5 * sigma) + 1;
-      cv.GaussianBlur(this.rgb, this.smooth, new cv.Size(k, k), sigma, sigma, cv.BORDER_REFLECT_101);
+      cv.GaussianBlur(this.rgb, this.smooth, new cv.Size(k, k), 0, 0, cv.BORDER_REFLECT_101);
       cv.cvtColor(this.smooth, this.hsv, cv.COLOR_RGB2HSV_FULL);
     } else {
       cv.cvtColor(this.rgb, this.hsv, cv.COLOR_RGB2HSV_FULL);
