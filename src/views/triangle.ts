@@ -494,7 +494,14 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   // ---- interaction
-  let drag: { x: number; y: number; vp: Viewport; moved: boolean; id: number } | null = null;
+  // Mouse: move to hover, drag to pan, click to pick. Touch: drag to pan, pinch to zoom, tap to
+  // pick, press and hold (then slide) to hover: the figure takes both poses while the finger rests.
+  let drag: { x: number; y: number; vp: Viewport; moved: boolean; id: number; touch: boolean; holding: boolean } | null = null;
+  let holdTimer: ReturnType<typeof setTimeout> | null = null;
+  const touches = new Map<number, { px: number; py: number }>();
+  let pinch: { dist: number; vp: Viewport } | null = null;
+  /** How long a finger rests before it hovers instead of panning. */
+  const HOLD_MS = 380;
 
   function localPoint(ev: { clientX: number; clientY: number }): { px: number; py: number } {
     const r = canvas.getBoundingClientRect();
@@ -511,30 +518,75 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     schedule();
   }
 
+  function cancelHold(): void {
+    if (holdTimer !== null) clearTimeout(holdTimer);
+    holdTimer = null;
+  }
+
+  function pinchSpread(): { dist: number; px: number; py: number } {
+    const [p, q] = [...touches.values()] as [{ px: number; py: number }, { px: number; py: number }];
+    return { dist: Math.max(1, Math.hypot(p.px - q.px, p.py - q.py)), px: (p.px + q.px) / 2, py: (p.py + q.py) / 2 };
+  }
+
   plot.addEventListener('pointerdown', (ev) => {
     if (ev.button !== 0) return;
     plot.focus({ preventScroll: true });
     const p = localPoint(ev);
-    drag = { x: p.px, y: p.py, vp, moved: false, id: ev.pointerId };
+    const touch = ev.pointerType === 'touch' || ev.pointerType === 'pen';
+    if (touch) {
+      touches.set(ev.pointerId, p);
+      if (touches.size === 2) {
+        // A second finger: pinch, and no tap or hold from the first.
+        cancelHold();
+        drag = null;
+        pinch = { dist: pinchSpread().dist, vp };
+        return;
+      }
+      // A new touch clears the hover a previous hold left.
+      if (hover) setHoverCell(null, true);
+    }
+    drag = { x: p.px, y: p.py, vp, moved: false, id: ev.pointerId, touch, holding: false };
     plot.setPointerCapture(ev.pointerId);
+    if (touch) {
+      cancelHold();
+      holdTimer = setTimeout(() => {
+        holdTimer = null;
+        if (!drag || drag.moved || !source) return;
+        drag.holding = true;
+        plot.classList.add('holding');
+        setHoverCell(cellAt(vp, drag.x, drag.y, source.n), true);
+      }, HOLD_MS);
+    }
   });
   plot.addEventListener('pointermove', (ev) => {
     if (!source) return;
     const p = localPoint(ev);
+    if (touches.has(ev.pointerId)) touches.set(ev.pointerId, p);
+    if (pinch && touches.size >= 2) {
+      const sp = pinchSpread();
+      setViewport(zoomAt(pinch.vp, sp.dist / pinch.dist, sp.px, sp.py, source.n));
+      return;
+    }
     if (drag && drag.id === ev.pointerId) {
       const dx = p.px - drag.x;
       const dy = p.py - drag.y;
-      if (!drag.moved && Math.hypot(dx, dy) > 4) { drag.moved = true; plot.classList.add('dragging'); }
+      if (drag.holding) { setHoverCell(cellAt(vp, p.px, p.py, source.n), true); return; }
+      if (!drag.moved && Math.hypot(dx, dy) > (drag.touch ? 8 : 4)) { drag.moved = true; cancelHold(); plot.classList.add('dragging'); }
       if (drag.moved) { setViewport(panBy(drag.vp, dx, dy, source.n)); return; }
+      if (drag.touch) return;
     }
+    if (ev.pointerType === 'touch') return;
     setHoverCell(cellAt(vp, p.px, p.py, source.n), true);
   });
   const endDrag = (ev: PointerEvent) => {
+    touches.delete(ev.pointerId);
+    if (pinch) { if (touches.size < 2) pinch = null; drag = null; return; }
+    cancelHold();
     if (!drag || drag.id !== ev.pointerId) return;
-    const wasClick = !drag.moved;
+    const wasTap = !drag.moved && !drag.holding;
     drag = null;
-    plot.classList.remove('dragging');
-    if (wasClick && source && ev.type === 'pointerup') {
+    plot.classList.remove('dragging', 'holding');
+    if (wasTap && source && ev.type === 'pointerup') {
       const p = localPoint(ev);
       const c = cellAt(vp, p.px, p.py, source.n);
       if (c) emit('pick', c);
@@ -542,7 +594,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   };
   plot.addEventListener('pointerup', endDrag);
   plot.addEventListener('pointercancel', endDrag);
-  plot.addEventListener('pointerleave', () => { if (!drag) setHoverCell(null, true); });
+  // A finger lifted after a hold leaves its hover (the two poses) until the next touch.
+  plot.addEventListener('pointerleave', (ev) => { if (!drag && ev.pointerType !== 'touch') setHoverCell(null, true); });
   plot.addEventListener('wheel', (ev) => {
     if (!source) return;
     ev.preventDefault();

@@ -18,12 +18,14 @@ export interface Session {
   close(): Promise<void>;
 }
 
-export async function openBrowser(viewport = { width: 1280, height: 720 }): Promise<Session> {
+/** `touch`: a phone's touch screen (touch events, `pointerType` touch) instead of a mouse. */
+export async function openBrowser(viewport = { width: 1280, height: 720 }, opts: { touch?: boolean } = {}): Promise<Session> {
   const dir = mkdtempSync(join(tmpdir(), 'pp-e2e-'));
   const context = await chromium.launchPersistentContext(dir, {
     executablePath: '/usr/bin/chromium',
     headless: true,
     viewport,
+    ...(opts.touch ? { hasTouch: true, isMobile: true } : {}),
     acceptDownloads: true,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
       '--disable-background-networking', '--disable-component-update', '--disable-sync'],
