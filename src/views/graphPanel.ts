@@ -11,7 +11,8 @@
  * through callbacks and as DOM events on the host ('graph-hover', 'graph-play',
  * 'graph-thresholds', detail as in the callbacks).
  */
-import { forceCollide, forceSimulation, forceX, forceY, select, type Selection } from 'd3';
+import { select, type Selection } from 'd3';
+import { DRAWING_HEIGHT, DRAWING_WIDTH, layoutGraph } from '../graph/drawing';
 import { DEFAULT_THRESHOLDS, racemise, type GraphThresholds } from '../graph/index';
 import type { GraphEdge, GraphNode, MotionAnalysis, MotionGraph } from '../graph/types';
 import { downloadBlob } from './download';
@@ -57,10 +58,8 @@ export interface GraphView {
   destroy(): void;
 }
 
-const W = 560;
-const H = 380;
-const PAD = 46;
-const R = 15;
+const W = DRAWING_WIDTH;
+const H = DRAWING_HEIGHT;
 
 /** Styles as attributes-in-CSS so the exported SVG looks the same on its own. */
 const SVG_CSS = `
@@ -85,80 +84,6 @@ const SVG_CSS = `
 .mg-arrow-dim { fill: #8d95a5; }
 .mg-empty { fill: #8d95a5; font: 13px system-ui, sans-serif; text-anchor: middle; }
 `;
-
-interface Placed extends GraphNode { px: number; py: number }
-
-/**
- * Screen positions: the composite-basis coordinates (x antisymmetric, y symmetric) scaled
- * into the box, then spread apart where states would overlap (symmetric states stay on the
- * axis, mirror pairs stay mirror images).
- */
-function place(nodes: GraphNode[]): Placed[] {
-  const maxX = Math.max(1e-9, ...nodes.map((n) => Math.abs(n.x)));
-  const ys = nodes.map((n) => n.y);
-  const minY = Math.min(...ys);
-  const spanY = Math.max(...ys) - minY;
-  const cx = W / 2;
-  const target = nodes.map((n) => ({
-    tx: n.symmetric ? cx : cx + (n.x / maxX) * (W / 2 - PAD) * 0.85 + Math.sign(n.x || -1) * 30,
-    ty: spanY < 1e-6 ? H / 2 : PAD + ((n.y - minY) / spanY) * (H - 2 * PAD),
-  }));
-  const sim = nodes.map((n, k) => ({ ...target[k]!, x: target[k]!.tx, y: target[k]!.ty, fx: n.symmetric ? cx : undefined as number | undefined }));
-  forceSimulation(sim)
-    .force('x', forceX<(typeof sim)[number]>((d) => d.tx).strength(0.3))
-    .force('y', forceY<(typeof sim)[number]>((d) => d.ty).strength(0.3))
-    .force('collide', forceCollide(R * 2.6))
-    .stop()
-    .tick(120);
-  const placed: Placed[] = nodes.map((n, k) => ({
-    ...n,
-    px: Math.max(PAD / 2, Math.min(W - PAD / 2, sim[k]!.x)),
-    py: Math.max(PAD / 2, Math.min(H - PAD / 2, sim[k]!.y)),
-  }));
-  const byId = new Map(placed.map((p) => [p.id, p]));
-  for (const p of placed) {
-    const m = p.mirrorOf ? byId.get(p.mirrorOf) : undefined;
-    if (!m || p.symmetric || m.symmetric || p.name.endsWith('*')) continue;
-    // Keep the pair exactly mirrored about the axis: A left, A* right.
-    const dx = Math.max(R * 1.6, (Math.abs(p.px - cx) + Math.abs(m.px - cx)) / 2);
-    const y = (p.py + m.py) / 2;
-    p.px = cx - dx; m.px = cx + dx;
-    p.py = y; m.py = y;
-  }
-  return placed;
-}
-
-/** SVG path of an edge; parallel edges between one pair bow apart, loops sit above. */
-function edgePath(a: Placed, b: Placed, bend: number, loopIndex: number): { d: string; lx: number; ly: number } {
-  if (a.id === b.id) {
-    const s = R + 4 + loopIndex * 10;
-    const up = a.px >= W / 2 ? 1 : -1; // loops point away from the axis
-    const x0 = a.px + up * R * 0.5;
-    const y0 = a.py - R * 0.85;
-    const x1 = a.px + up * R * 0.95;
-    const y1 = a.py + R * 0.3 - R;
-    const c1x = a.px + up * (s * 0.6);
-    const c1y = a.py - R - s * 2.2;
-    const c2x = a.px + up * (R + s * 2.2);
-    const c2y = a.py - R - s * 0.4;
-    return { d: `M${x0},${y0} C${c1x},${c1y} ${c2x},${c2y} ${x1},${y1}`, lx: a.px + up * (R + s * 1.1), ly: a.py - R - s * 1.5 };
-  }
-  const dx = b.px - a.px;
-  const dy = b.py - a.py;
-  const L = Math.hypot(dx, dy) || 1;
-  const ux = dx / L;
-  const uy = dy / L;
-  const sx = a.px + ux * R;
-  const sy = a.py + uy * R;
-  const ex = b.px - ux * (R + 2);
-  const ey = b.py - uy * (R + 2);
-  const mx = (sx + ex) / 2 - uy * bend;
-  const my = (sy + ey) / 2 + ux * bend;
-  // The label sits beside the curve's midpoint (half the control offset), on its outer side.
-  const side = bend === 0 ? 1 : Math.sign(bend);
-  const off = bend / 2 + side * 11;
-  return { d: `M${sx},${sy} Q${mx},${my} ${ex},${ey}`, lx: (sx + ex) / 2 - uy * off, ly: (sy + ey) / 2 + ux * off };
-}
 
 function framesOfNode(n: GraphNode): GraphFrames {
   return { kind: 'node', id: n.id, name: n.name, frames: n.frames, spans: n.dwell.map(([from, to]) => ({ from, to })), inferred: !!n.inferred };
@@ -204,12 +129,23 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       .attr('markerWidth', 7).attr('markerHeight', 7).attr('orient', 'auto')
       .append('path').attr('d', 'M10,0 L0,5 L10,10 z').attr('class', cls);
   }
-  svgSel.append('rect').attr('class', 'mg-bg').attr('width', W).attr('height', H).attr('rx', 6);
+  const bg = svgSel.append('rect').attr('class', 'mg-bg').attr('width', W).attr('height', H).attr('rx', 6);
   const axis = svgSel.append('g');
-  axis.append('line').attr('class', 'mg-axis').attr('x1', W / 2).attr('x2', W / 2).attr('y1', 10).attr('y2', H - 10);
-  axis.append('text').attr('class', 'mg-axis-label').attr('x', W / 2 + 6).attr('y', 18).text('symmetry axis (S)');
-  axis.append('text').attr('class', 'mg-axis-label').attr('x', 12).attr('y', H - 12).text('A');
-  axis.append('text').attr('class', 'mg-axis-label').attr('x', W - 22).attr('y', H - 12).text('A*');
+  const axisLine = axis.append('line').attr('class', 'mg-axis').attr('x1', W / 2).attr('x2', W / 2).attr('y1', 10).attr('y2', H - 10);
+  const axisWords = axis.append('g');
+  /** The drawing's box (it grows with the graph: docs/motion-graphs.md §6.10). */
+  let box: [number, number, number, number] = [0, 0, W, H];
+  function setBox(b: [number, number, number, number], axisX: number, words: { text: string; x: number; y: number; anchor: string }[]): void {
+    box = b;
+    svgSel.attr('viewBox', b.join(' '));
+    bg.attr('x', b[0]).attr('y', b[1]).attr('width', b[2]).attr('height', b[3]);
+    axisLine.attr('x1', axisX).attr('x2', axisX).attr('y1', b[1] + 10).attr('y2', b[1] + b[3] - 10);
+    axisWords.selectAll('*').remove();
+    for (const w of words) {
+      axisWords.append('text').attr('class', 'mg-axis-label').attr('x', w.x).attr('y', w.y)
+        .attr('text-anchor', w.anchor).attr('dominant-baseline', 'central').text(w.text);
+    }
+  }
   const edgeLayer = svgSel.append('g').attr('class', 'mg-edges');
   const nodeLayer = svgSel.append('g').attr('class', 'mg-nodes');
   const empty = svgSel.append('text').attr('class', 'mg-empty').attr('x', W / 2).attr('y', H / 2).text('No clip analysed yet');
@@ -265,25 +201,17 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       classEl.textContent = `${c.labels.join(', ') || 'no dominant motif'}${c.period_s ? ` · period ${c.period_s.toFixed(2)} s` : ''} · symmetric ${(100 * c.symmetricFraction).toFixed(0)} %`;
     }
     empty.attr('display', g && g.nodes.length ? 'none' : 'inline').text(analysis ? 'No states found' : 'No clip analysed yet');
-    if (!g || g.nodes.length === 0) return;
-    const placed = place(g.nodes);
-    const byId = new Map(placed.map((p) => [p.id, p]));
-    // Parallel edges between the same pair bow apart; loops stack.
-    const pairCount = new Map<string, number>();
-    const edges = g.edges.map((e) => {
-      const key = [e.from, e.to].sort().join('|');
-      const k = pairCount.get(key) ?? 0;
-      pairCount.set(key, k + 1);
-      return { e, k };
-    });
-    const pairTotal = new Map(pairCount);
-    for (const { e, k } of edges) {
-      const a = byId.get(e.from)!;
-      const b = byId.get(e.to)!;
-      const total = pairTotal.get([e.from, e.to].sort().join('|'))!;
-      const sign = e.from < e.to ? 1 : -1;
-      const bend = a === b || total === 1 ? 0 : (k - (total - 1) / 2) * 70 * sign;
-      const { d, lx, ly } = edgePath(a, b, bend, k);
+    if (!g || g.nodes.length === 0) {
+      setBox([0, 0, W, H], W / 2, [
+        { text: 'symmetry axis (S)', x: W / 2 + 6, y: 18, anchor: 'start' },
+        { text: 'A', x: 12, y: H - 12, anchor: 'start' },
+        { text: 'A*', x: W - 12, y: H - 12, anchor: 'end' },
+      ]);
+      return;
+    }
+    const drawing = layoutGraph(g);
+    setBox(drawing.viewBox, drawing.axisX, drawing.axisLabels);
+    for (const { edge: e, d, lx, ly } of drawing.edges) {
       const marker = e.inferred ? 'mg-arrow-dim' : 'mg-arrow';
       const grp = edgeLayer.append('g')
         .attr('class', `mg-edge${e.inferred ? ' inferred' : ''}${e.symmetric ? ' symmetric' : ''}`)
@@ -302,18 +230,18 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       grp.append('title').text(`${e.name} (score ${e.score.toFixed(2)}): ${e.spans.map((s) => `${s.from}–${s.to}${s.backward ? ' (back)' : ''}`).join(', ')}`);
       bindItem(grp, framesOfEdge(e));
     }
-    for (const p of placed) {
+    for (const { node: p, x, y, r } of drawing.nodes) {
       const grp = nodeLayer.append('g')
         .attr('class', `mg-node${p.symmetric ? ' symmetric' : ''}${p.inferred ? ' inferred' : ''}`)
         .attr('data-id', p.id)
         .attr('data-testid', `graph-node-${p.id}`)
-        .attr('transform', `translate(${p.px},${p.py})`)
+        .attr('transform', `translate(${x.toFixed(1)},${y.toFixed(1)})`)
         .attr('tabindex', 0)
         .attr('role', 'button')
         .attr('aria-label', `state ${plainName(p.name)}${p.symmetric ? ', symmetric' : ''}, ${p.frames.length} visit${p.frames.length === 1 ? '' : 's'}`)
         .attr('data-score', p.score)
         .attr('opacity', scoreOpacity(p.score));
-      grp.append('circle').attr('r', R);
+      grp.append('circle').attr('r', r);
       setNotation(grp.append('text'), p.name);
       grp.append('title').text(`${p.name} (score ${p.score.toFixed(2)}): frames ${p.frames.join(', ')}`);
       bindItem(grp, framesOfNode(p));
@@ -342,8 +270,8 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
   function toSVG(): string {
     const clone = svg.cloneNode(true) as SVGSVGElement;
     clone.setAttribute('xmlns', 'http://www.w3.org/2000/svg');
-    clone.setAttribute('width', String(W));
-    clone.setAttribute('height', String(H));
+    clone.setAttribute('width', String(Math.round(box[2])));
+    clone.setAttribute('height', String(Math.round(box[3])));
     clone.querySelectorAll('.mg-hot, .mg-cursor').forEach((el) => el.classList.remove('mg-hot', 'mg-cursor'));
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + new XMLSerializer().serializeToString(clone);
   }
