@@ -1,7 +1,8 @@
 /**
  * The stick figure (three.js): bones as shaded cylinders from the clip's joint positions,
  * left limbs amber and right limbs violet, a floor grid, an orbit camera that follows the
- * root. Optional: a ghost pose (frame j of a hovered plot cell), the mirror ghost (W Ψ at the
+ * root. Optional: a ghost pose (frame j of a hovered plot cell, turned and moved onto the
+ * figure's root and heading unless asked for where it really was), the mirror ghost (W Ψ at the
  * same time, drawn by reflecting the pose in the body's sagittal plane and swapping left and
  * right) and the root's trail on the floor.
  *
@@ -21,6 +22,11 @@ export interface FigureOptions {
   mirror: boolean;
   trail: boolean;
   follow: boolean;
+  /**
+   * Draw the ghost where the body really was at frame j. Off (the default), the ghost stands on
+   * the figure's root facing its heading: the comparison Ψ makes, which removes both.
+   */
+  ghostActual: boolean;
 }
 
 export interface StickFigure {
@@ -141,7 +147,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   let clip: PageClip | null = null;
   let frame = 0;
   let ghostFrame: number | null = null;
-  const opts: FigureOptions = { mirror: false, trail: true, follow: true };
+  const opts: FigureOptions = { mirror: false, trail: true, follow: true, ghostActual: false };
   let main: Skeleton3D | null = null;
   let ghost: Skeleton3D | null = null;
   let mirror: Skeleton3D | null = null;
@@ -152,6 +158,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   let queued = false;
   let renders = 0;
   const mirrorBuf = { p: new Float32Array(0) };
+  const ghostBuf = { p: new Float32Array(0) };
   const sizeBuf = new Vector2();
 
   function makeSkeleton(material: MeshLambertMaterial | MeshBasicMaterial, coloured: boolean): Skeleton3D {
@@ -250,6 +257,33 @@ export function mountFigure(container: HTMLElement): StickFigure {
     return out;
   }
 
+  /**
+   * Frame j's pose as Ψ compares it with frame i's (docs/conventions.md §2: heading and
+   * horizontal position removed): turned about the vertical through its root by the heading
+   * difference and moved onto frame i's root. Heights are kept.
+   */
+  function alignedGhost(j: number, i: number): Float32Array {
+    const c = clip!;
+    const nj = c.clip.joints.length;
+    if (ghostBuf.p.length !== nj * 3) ghostBuf.p = new Float32Array(nj * 3);
+    const out = ghostBuf.p;
+    const P = c.positions;
+    const oj = j * nj * 3;
+    const oi = i * nj * 3;
+    const dh = (c.state.heading[i] ?? 0) - (c.state.heading[j] ?? 0);
+    const cos = Math.cos(dh);
+    const sin = Math.sin(dh);
+    const rxj = P[oj]!, rzj = P[oj + 2]!, rxi = P[oi]!, rzi = P[oi + 2]!;
+    for (let k = 0; k < nj; k++) {
+      const x = P[oj + k * 3]! - rxj;
+      const z = P[oj + k * 3 + 2]! - rzj;
+      out[k * 3] = rxi + x * cos + z * sin;
+      out[k * 3 + 1] = P[oj + k * 3 + 1]!;
+      out[k * 3 + 2] = rzi - x * sin + z * cos;
+    }
+    return out;
+  }
+
   function buildTrail(): void {
     if (trail) { scene.remove(trail); trail.geometry.dispose(); trail = null; }
     if (!clip) return;
@@ -307,7 +341,11 @@ export function mountFigure(container: HTMLElement): StickFigure {
       if (ghost) {
         ghost.bones.visible = ghost.joints.visible = showGhost;
         ghost.head.visible = showGhost && headBone >= 0;
-        if (showGhost) pose(ghost, P, Math.max(0, Math.min(clip.nFrames - 1, ghostFrame!)) * nj * 3);
+        if (showGhost) {
+          const j = Math.max(0, Math.min(clip.nFrames - 1, ghostFrame!));
+          if (opts.ghostActual) pose(ghost, P, j * nj * 3);
+          else pose(ghost, alignedGhost(j, f), 0);
+        }
       }
       if (mirror) {
         mirror.bones.visible = mirror.joints.visible = opts.mirror;

@@ -10,7 +10,7 @@ import { clipFromSynth, synthesize } from '../../src/mocap/synth';
 import { decodeNpy } from '../../src/similarity/npy';
 import { distanceTileReference } from '../../src/similarity/reference';
 import { attr, frameAxis, openBrowser, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
-import { alignment, expectMirrorImage, expectPose, figureProbe, hipAxis } from './figure';
+import { alignedOnto, alignment, expectMirrorImage, expectPose, figureProbe, hipAxis } from './figure';
 import { argmaxIn, axisMean, changedShare, lagProfile } from './pixels';
 
 const site = inject('site');
@@ -150,14 +150,15 @@ describe('the demo (synthetic motions)', () => {
     expect(await figureFrame()).toBe(frames[0]);
     expect(Number(await attr(s.page, 'figure', 'data-ghost-frame'))).toBe(frames[1]);
     expect(readout).toMatch(/Z\s*\d\.\d{3}.*Z\*\s*\d\.\d{3}/);
-    // What is drawn: the figure is frame i's forward kinematics, the ghost frame j's.
+    // What is drawn: the figure is frame i's forward kinematics, the ghost frame j's, standing
+    // on the figure's root and facing its way (as Ψ compares them).
     const drawn = await figureProbe(s.page);
     const clip = demoWalking();
     expect(drawn.joints).toEqual(clip.joints.map((j) => j.name));
     expect(drawn.frame).toBe(frames[0]);
     expectPose(drawn.pose, jointPositions(clip, frames[0]!), `figure at frame ${frames[0]}`);
     expect(drawn.ghost).not.toBeNull();
-    expectPose(drawn.ghost!, jointPositions(clip, frames[1]!), `ghost at frame ${frames[1]}`);
+    expectPose(drawn.ghost!, alignedOnto(jointPositions(clip, frames[1]!), jointPositions(clip, frames[0]!), drawn.joints), `ghost at frame ${frames[1]}, aligned`, 0.03);
     await shot(s.page, '03-hover');
     await s.page.mouse.click(b.x + b.width * 0.62, b.y + b.height * 0.7);
     await s.page.mouse.move(b.x + b.width + 100, b.y - 30);

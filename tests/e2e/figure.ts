@@ -85,3 +85,27 @@ export function hipAxis(f: FigureProbe): [number, number] {
   const r = f.pose[f.joints.indexOf('rhipjoint')]!;
   return [l[0]! - r[0]!, l[2]! - r[2]!];
 }
+
+/**
+ * Frame j's pose (forward kinematics, joints × 3) placed as the plot compares it with frame i's:
+ * turned about the vertical through its root until its hips face the way frame i's hips face,
+ * and moved onto frame i's root; heights kept. Heading from the hip joints' positions, not from
+ * the page's heading track.
+ */
+export function alignedOnto(fkJ: Float32Array, fkI: Float32Array, joints: string[]): Float32Array {
+  const l = joints.indexOf('lhipjoint');
+  const r = joints.indexOf('rhipjoint');
+  const yaw = (p: Float32Array) => Math.atan2(-(p[l * 3 + 2]! - p[r * 3 + 2]!), p[l * 3]! - p[r * 3]!);
+  const d = yaw(fkI) - yaw(fkJ);
+  const c = Math.cos(d);
+  const s = Math.sin(d);
+  const out = new Float32Array(fkJ.length);
+  for (let k = 0; k < fkJ.length; k += 3) {
+    const x = fkJ[k]! - fkJ[0]!;
+    const z = fkJ[k + 2]! - fkJ[2]!;
+    out[k] = fkI[0]! + x * c + z * s;
+    out[k + 1] = fkJ[k + 1]!;
+    out[k + 2] = fkI[2]! - x * s + z * c;
+  }
+  return out;
+}
