@@ -212,3 +212,27 @@ export function rasterPairs(r: TriangleRaster): { i: Int32Array; j: Int32Array }
   }
   return { i, j };
 }
+
+/**
+ * The part of the plot segment a → b (plot coordinates) inside the viewport widened by `pad`
+ * CSS pixels, or null when none is (Liang–Barsky). Marks drawn from it stay a few hundred
+ * pixels long at any zoom: a line across a 100,000-frame clip zoomed to single frames would
+ * otherwise run for millions of pixels (and, dashed, cost a renderer millions of dashes).
+ */
+export function visibleSegment(vp: Viewport, a: PlotPoint, b: PlotPoint, pad = 8): [PlotPoint, PlotPoint] | null {
+  const m = pad / vp.k;
+  const xMin = vp.x0 - m;
+  const xMax = vp.x0 + vp.width / vp.k + m;
+  const hMin = vp.y0 - m;
+  const hMax = vp.y0 + vp.height / vp.k + m;
+  const dx = b.x - a.x;
+  const dh = b.h - a.h;
+  let t0 = 0;
+  let t1 = 1;
+  for (const [p, q] of [[-dx, a.x - xMin], [dx, xMax - a.x], [-dh, a.h - hMin], [dh, hMax - a.h]] as const) {
+    if (p === 0) { if (q < 0) return null; continue; }
+    const r = q / p;
+    if (p < 0) { if (r > t1) return null; if (r > t0) t0 = r; } else { if (r < t0) return null; if (r < t1) t1 = r; }
+  }
+  return [{ x: a.x + t0 * dx, h: a.h + t0 * dh }, { x: a.x + t1 * dx, h: a.h + t1 * dh }];
+}

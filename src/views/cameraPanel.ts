@@ -460,7 +460,10 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
     const s = session();
     if (!s || !s.length) return;
     if (!fullView) {
-      const v = mountTriangle(fullHost, { title: 'Whole recording', legend: false, maxHeight: 320 });
+      const v = mountTriangle(fullHost, {
+        title: 'Whole recording', legend: false, maxHeight: 320,
+        hoverHint: 'Point at the plot: the two body images are shown under the live plot.',
+      });
       v.on('hover', (h) => { if (h) showPair(h.i, h.j, h.z, h.zStar); });
       v.on('pick', ({ j }) => { scrub.value = String(j); pause(); showScrubbed(j); });
       // The frames of a hovered motion-graph state or path, lit on this plot.

@@ -16,6 +16,7 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { PageClip } from '../app/clipData';
+import { overviewTrail, trailWindow } from '../mocap/rootTrail';
 import { registerProbe } from './inspect';
 
 export interface FigureOptions {
@@ -44,6 +45,11 @@ export interface StickFigure {
 export const SIDE_COLOURS = { left: '#ffb347', right: '#9d8cff', axial: '#e6e9ef' } as const;
 
 const BONE_RADIUS = 0.022;
+/** Side of the floor grid (m); the fog fades it out before its edge. */
+const FLOOR_SIZE = 24;
+/** The trail's overview points, and the stretch (s either side of the frame) drawn in full. */
+const TRAIL_OVERVIEW_POINTS = 2000;
+const TRAIL_DETAIL_SECONDS = 20;
 const JOINT_RADIUS = 0.03;
 
 interface Skeleton3D {
@@ -122,7 +128,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   const sun = new DirectionalLight('#ffffff', 1.6);
   sun.position.set(3, 6, 4);
   scene.add(sun);
-  let grid = floorGrid(12, 0, 0);
+  let grid = floorGrid(FLOOR_SIZE, 0, 0);
   scene.add(grid);
 
   const controls = renderer ? new OrbitControls(camera, renderer.domElement) : null;
@@ -152,6 +158,8 @@ export function mountFigure(container: HTMLElement): StickFigure {
   let ghost: Skeleton3D | null = null;
   let mirror: Skeleton3D | null = null;
   let trail: Line | null = null;
+  let trailDetail: Line | null = null;
+  let gridCentre: [number, number] = [0, 0];
   let boneList: Array<[number, number]> = [];
   let headBone = -1;
   let lastRoot: Vector3 | null = null;
@@ -284,22 +292,43 @@ export function mountFigure(container: HTMLElement): StickFigure {
     return out;
   }
 
+  /**
+   * The trail: a thinned overview of the whole track, and the full track uploaded once of
+   * which only the stretch around the current frame is drawn (src/mocap/rootTrail.ts).
+   */
   function buildTrail(): void {
-    if (trail) { scene.remove(trail); trail.geometry.dispose(); trail = null; }
+    for (const t of [trail, trailDetail]) if (t) { scene.remove(t); t.geometry.dispose(); }
+    trail = trailDetail = null;
     if (!clip) return;
     const n = clip.nFrames;
-    const pts = new Float32Array(n * 3);
     const xz = clip.state.rootXZ;
+    const og = new BufferGeometry();
+    og.setAttribute('position', new Float32BufferAttribute(overviewTrail(xz, n, TRAIL_OVERVIEW_POINTS, 0.004), 3));
+    trail = new Line(og, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.45 }));
+    const pts = new Float32Array(n * 3);
     for (let f = 0; f < n; f++) {
       pts[f * 3] = xz[f * 2]!;
-      pts[f * 3 + 1] = 0.004;
+      pts[f * 3 + 1] = 0.006;
       pts[f * 3 + 2] = xz[f * 2 + 1]!;
     }
-    const g = new BufferGeometry();
-    g.setAttribute('position', new Float32BufferAttribute(pts, 3));
-    trail = new Line(g, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.8 }));
-    trail.visible = opts.trail;
-    scene.add(trail);
+    const dg = new BufferGeometry();
+    dg.setAttribute('position', new Float32BufferAttribute(pts, 3));
+    trailDetail = new Line(dg, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.85 }));
+    trailDetail.frustumCulled = false;
+    trail.visible = trailDetail.visible = opts.trail;
+    scene.add(trail, trailDetail);
+  }
+
+  /** Re-centres the fixed-size floor under the figure when it has walked away from its middle. */
+  function keepFloorUnder(x: number, z: number): void {
+    const cx = Math.round(x);
+    const cz = Math.round(z);
+    if (Math.abs(cx - gridCentre[0]) < FLOOR_SIZE / 4 && Math.abs(cz - gridCentre[1]) < FLOOR_SIZE / 4) return;
+    scene.remove(grid);
+    grid.geometry.dispose();
+    grid = floorGrid(FLOOR_SIZE, cx, cz);
+    gridCentre = [cx, cz];
+    scene.add(grid);
   }
 
   function requestRender(): void {
@@ -353,6 +382,12 @@ export function mountFigure(container: HTMLElement): StickFigure {
         if (opts.mirror) pose(mirror, mirrorPositions(f), 0);
       }
       if (trail) trail.visible = opts.trail;
+      if (trailDetail) {
+        trailDetail.visible = opts.trail;
+        const w = trailWindow(f, clip.nFrames, Math.round(TRAIL_DETAIL_SECONDS * clip.fps));
+        trailDetail.geometry.setDrawRange(w.start, w.count);
+      }
+      keepFloorUnder(P[f * nj * 3]!, P[f * nj * 3 + 2]!);
       root.dataset.frame = String(f);
       if (showGhost) root.dataset.ghostFrame = String(ghostFrame); else delete root.dataset.ghostFrame;
     }
@@ -381,17 +416,12 @@ export function mountFigure(container: HTMLElement): StickFigure {
     main = makeSkeleton(solid, true);
     ghost = makeSkeleton(ghostMat, false);
     mirror = makeSkeleton(mirrorMat as unknown as MeshLambertMaterial, false);
-    // A floor under the whole trail, with room around it for the camera's view.
-    const xz = next.state.rootXZ;
-    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-    for (let f = 0; f < next.nFrames; f++) {
-      x0 = Math.min(x0, xz[f * 2]!); x1 = Math.max(x1, xz[f * 2]!);
-      z0 = Math.min(z0, xz[f * 2 + 1]!); z1 = Math.max(z1, xz[f * 2 + 1]!);
-    }
+    // A floor of fixed size under the figure (it follows the figure: its cost does not grow with
+    // how far the clip travels); the fog hides its edge.
     scene.remove(grid);
     grid.geometry.dispose();
-    const span = Math.max(10, Math.ceil(Math.max(x1 - x0, z1 - z0) + 10));
-    grid = floorGrid(span, Math.round((x0 + x1) / 2), Math.round((z0 + z1) / 2));
+    gridCentre = [Math.round(next.positions[0]!), Math.round(next.positions[2]!)];
+    grid = floorGrid(FLOOR_SIZE, gridCentre[0], gridCentre[1]);
     scene.add(grid);
     const nj = joints.length;
     const P = next.positions;

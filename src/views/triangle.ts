@@ -34,7 +34,7 @@ import {
 import { screenOverviewStep, targetStep } from '../similarity/tilePyramid';
 import { TileScheduler, type CachedTile } from '../similarity/tileScheduler';
 import { downloadBlob } from './download';
-import { overlayPoint, PLOT_MARGIN, spanPath } from './plotOverlay';
+import { PLOT_MARGIN, spanPath, visiblePolyline } from './plotOverlay';
 
 export interface TriangleOptions {
   /** Heading shown over the toolbar (omit for none). */
@@ -43,8 +43,13 @@ export interface TriangleOptions {
   legend?: boolean;
   /** Plot height as a fraction of its width (default ½, the triangle's own shape). */
   aspect?: number;
-  /** Cap on the plot height in CSS pixels (default none). */
+  /**
+   * Cap on the plot height in CSS pixels (default none). A capped plot narrows to the
+   * triangle's own shape, so at fit view its axis spans the clip and nothing else.
+   */
   maxHeight?: number;
+  /** What the read-out says before anything is hovered (default: the figure takes both poses). */
+  hoverHint?: string;
 }
 
 export interface HoverInfo {
@@ -284,9 +289,12 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   function layout(): void {
     const box = plot.getBoundingClientRect();
     const outer = Math.max(120, Math.floor(box.width));
-    const w = Math.max(60, outer - MARGIN.left - MARGIN.right);
+    let w = Math.max(60, outer - MARGIN.left - MARGIN.right);
     let h = Math.round(w * aspect);
-    if (options.maxHeight) h = Math.min(h, options.maxHeight);
+    if (options.maxHeight && h > options.maxHeight) {
+      h = options.maxHeight;
+      w = Math.round(h / aspect);
+    }
     h = Math.max(40, h);
     dpr = Math.max(1, Math.min(3, window.devicePixelRatio || 1));
     plot.style.height = `${h + MARGIN.top + MARGIN.bottom}px`;
@@ -296,8 +304,9 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     canvas.style.height = `${h}px`;
     canvas.width = Math.round(w * dpr);
     canvas.height = Math.round(h * dpr);
-    svg.attr('width', outer).attr('height', h + MARGIN.top + MARGIN.bottom);
-    marksSvg.attr('width', outer).attr('height', h + MARGIN.top + MARGIN.bottom);
+    const full = w + MARGIN.left + MARGIN.right;
+    svg.attr('width', full).attr('height', h + MARGIN.top + MARGIN.bottom);
+    marksSvg.attr('width', full).attr('height', h + MARGIN.top + MARGIN.bottom);
     clipRect.attr('x', MARGIN.left).attr('y', MARGIN.top).attr('width', w).attr('height', h);
     if (source) {
       vp = resizeViewport(vp, w, h, source.n);
@@ -415,14 +424,14 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     labels.select('.lbl-left').attr('transform', `translate(11,${MARGIN.top + vp.height / 2}) rotate(-90)`).attr('text-anchor', 'middle');
   }
 
-  const pt = (x: number, h: number) => overlayPoint(vp, x, h);
 
   function drawMarks(): void {
     const n = source?.n ?? 0;
     if (source && cursor !== null && cursor >= 0 && cursor < n) {
       const c = cursor;
       // Every cell that involves frame c: (c, j) up to the right, (i, c) up to the left.
-      cursorPath.attr('d', `M${pt(c / 2, c / 2)}L${pt(c, 0)}L${pt((c + n - 1) / 2, (n - 1 - c) / 2)}`).attr('visibility', 'visible');
+      const d = visiblePolyline(vp, [{ x: c / 2, h: c / 2 }, { x: c, h: 0 }, { x: (c + n - 1) / 2, h: (n - 1 - c) / 2 }]);
+      cursorPath.attr('d', d || null).attr('visibility', d ? 'visible' : 'hidden');
       const base = toScreen(vp, c, 0);
       const bx = base.px + MARGIN.left;
       const by = base.py + MARGIN.top;
@@ -438,7 +447,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     } else selectionPath.attr('visibility', 'hidden');
     if (source && hover) {
       const { i, j } = hover;
-      hoverPath.attr('d', `M${pt(i, 0)}L${pt((i + j) / 2, (j - i) / 2)}L${pt(j, 0)}`).attr('visibility', 'visible');
+      hoverPath.attr('d', visiblePolyline(vp, [{ x: i, h: 0 }, { x: (i + j) / 2, h: (j - i) / 2 }, { x: j, h: 0 }]) || null).attr('visibility', 'visible');
       const p = cellCentre(vp, i, j);
       hoverDot.attr('cx', p.px + MARGIN.left).attr('cy', p.py + MARGIN.top).attr('visibility', 'visible');
     } else {
@@ -458,7 +467,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   function updateReadout(): void {
     const h = hoverInfo();
     if (!h || !source) {
-      readout.innerHTML = source ? '<span class="muted">Point at the plot: the figure takes both poses.</span>' : '';
+      readout.innerHTML = source ? `<span class="muted">${options.hoverHint ?? 'Point at the plot: the figure takes both poses.'}</span>` : '';
       return;
     }
     const fps = source.fps;

@@ -277,3 +277,29 @@ describe('rasters of the whole triangle', () => {
     }
   });
 });
+
+describe('marks cut to the screen', () => {
+  it('keeps the on-screen part of a segment across a zoomed 100,000-frame plot', async () => {
+    const { visibleSegment, toScreen } = await import('../../src/similarity/triangleGeometry');
+    // 800×400 px showing frames 50,000…50,100 at 8 px per frame, from the axis up.
+    const vp = { width: 800, height: 400, x0: 50_000, y0: 0, k: 8 };
+    // The cursor's right arm at frame 50,050: from (50,050, 0) up to the far end of the clip.
+    const c = 50_050, n = 100_000;
+    const seg = visibleSegment(vp, { x: c, h: 0 }, { x: (c + n - 1) / 2, h: (n - 1 - c) / 2 }, 8)!;
+    expect(seg).not.toBeNull();
+    const [a, b] = seg.map((p) => toScreen(vp, p.x, p.h));
+    // Both ends within the widened box, and the piece is the segment's own line (slope 1 in plot units).
+    for (const p of [a!, b!]) {
+      expect(p.px).toBeGreaterThanOrEqual(-8 - 1e-6);
+      expect(p.px).toBeLessThanOrEqual(808 + 1e-6);
+      expect(p.py).toBeGreaterThanOrEqual(-8 - 1e-6);
+      expect(p.py).toBeLessThanOrEqual(408 + 1e-6);
+    }
+    expect(seg[1].h - seg[0].h).toBeCloseTo(seg[1].x - seg[0].x, 6);
+    expect(seg[0]).toEqual({ x: c, h: 0 });
+    expect(Math.hypot(b!.px - a!.px, b!.py - a!.py)).toBeLessThan(Math.hypot(816, 416));
+    // Wholly off screen: nothing; wholly on: unchanged.
+    expect(visibleSegment(vp, { x: 10, h: 0 }, { x: 20, h: 5 })).toBeNull();
+    expect(visibleSegment(vp, { x: 50_010, h: 1 }, { x: 50_020, h: 3 })).toEqual([{ x: 50_010, h: 1 }, { x: 50_020, h: 3 }]);
+  });
+});
