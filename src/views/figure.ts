@@ -48,8 +48,10 @@ const BONE_RADIUS = 0.022;
 /** Side of the floor grid (m); the fog fades it out before its edge. */
 const FLOOR_SIZE = 24;
 /** The trail's overview points, and the stretch (s either side of the frame) drawn in full. */
-const TRAIL_OVERVIEW_POINTS = 2000;
-const TRAIL_DETAIL_SECONDS = 20;
+const TRAIL_OVERVIEW_POINTS = 1000;
+const TRAIL_DETAIL_SECONDS = 4;
+/** Joints outside the 15-joint model that the figure leaves out (with everything under them). */
+const OUTSIDE_MODEL = /eye|thumb|index|mid\d|ring|pinky|finger/i;
 const JOINT_RADIUS = 0.03;
 
 interface Skeleton3D {
@@ -162,6 +164,10 @@ export function mountFigure(container: HTMLElement): StickFigure {
   let gridCentre: [number, number] = [0, 0];
   let boneList: Array<[number, number]> = [];
   let headBone = -1;
+  let hiddenJoint: boolean[] = [];
+  /** Highest joint height over the clip (m), for framing. */
+  let clipTop = 1.8;
+  const topProbe = new Vector3();
   let lastRoot: Vector3 | null = null;
   let queued = false;
   let renders = 0;
@@ -203,6 +209,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   const b = new Vector3();
   const d = new Vector3();
   const scl = new Vector3();
+  const zero = new Vector3(0, 0, 0);
 
   /** Poses a skeleton from positions p (joints × 3) starting at offset o. */
   function pose(s: Skeleton3D, p: Float32Array, o: number): void {
@@ -222,7 +229,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
     q.identity();
     for (let j = 0; j < nj; j++) {
       a.set(p[o + j * 3]!, p[o + j * 3 + 1]!, p[o + j * 3 + 2]!);
-      m.compose(a, q, scl);
+      m.compose(a, q, hiddenJoint[j] ? zero : scl);
       s.joints.setMatrixAt(j, m);
     }
     s.joints.instanceMatrix.needsUpdate = true;
@@ -389,6 +396,9 @@ export function mountFigure(container: HTMLElement): StickFigure {
       }
       keepFloorUnder(P[f * nj * 3]!, P[f * nj * 3 + 2]!);
       root.dataset.frame = String(f);
+      // Where the clip's highest point would appear above the root (0 top edge … 1 bottom).
+      topProbe.set(P[f * nj * 3]!, clipTop, P[f * nj * 3 + 2]!).project(camera);
+      root.dataset.viewTop = ((1 - topProbe.y) / 2).toFixed(3);
       if (showGhost) root.dataset.ghostFrame = String(ghostFrame); else delete root.dataset.ghostFrame;
     }
     renderer.render(scene, camera);
@@ -406,8 +416,14 @@ export function mountFigure(container: HTMLElement): StickFigure {
     const joints = next.clip.joints;
     boneList = [];
     headBone = -1;
+    // Eyes, fingers and thumbs (BVH skeletons carry them; ASF hands end in two short ones) are
+    // outside the thesis's model and drawn as a tangle at this size: neither bones nor joints.
+    hiddenJoint = joints.map(() => false);
     joints.forEach((j, k) => {
-      if (j.parent < 0) return;
+      hiddenJoint[k] = OUTSIDE_MODEL.test(j.name) || (j.parent >= 0 && hiddenJoint[j.parent]!);
+    });
+    joints.forEach((j, k) => {
+      if (j.parent < 0 || hiddenJoint[k]) return;
       const s = j.segment;
       if (Math.hypot(s[0], s[1], s[2]) * next.clip.metresPerUnit < 1e-4) return;
       if (j.canonical === 'head') headBone = boneList.length;
@@ -426,9 +442,18 @@ export function mountFigure(container: HTMLElement): StickFigure {
     const nj = joints.length;
     const P = next.positions;
     const r = new Vector3(P[0]!, 0, P[2]!);
+    // The whole clip's height (hands raised at some point, a jump), not the first frame's.
     let minY = Infinity;
     let maxY = -Infinity;
-    for (let j = 0; j < nj; j++) { minY = Math.min(minY, P[j * 3 + 1]!); maxY = Math.max(maxY, P[j * 3 + 1]!); }
+    const every = Math.max(1, Math.floor(next.nFrames / 2000));
+    for (let f = 0; f < next.nFrames; f += every) {
+      for (let j = 0; j < nj; j++) {
+        const y = P[(f * nj + j) * 3 + 1]!;
+        if (Number.isFinite(y)) { minY = Math.min(minY, y); maxY = Math.max(maxY, y); }
+      }
+    }
+    minY = Math.min(0, minY);
+    if (Number.isFinite(maxY)) clipTop = maxY;
     const height = Number.isFinite(maxY - minY) ? Math.max(0.5, maxY - minY) : 1.7;
     const facing = next.state.heading[0] ?? 0;
     // Three-quarter view from the front (+z is forward in CMU data).
@@ -459,7 +484,11 @@ export function mountFigure(container: HTMLElement): StickFigure {
     return out;
   }
   registerProbe('figure', () => (clip && main && root.dataset.frame !== undefined
-    ? { frame: Number(root.dataset.frame), joints: clip.clip.joints.map((j) => j.name), pose: drawnJoints(main)!, ghost: drawnJoints(ghost), mirror: drawnJoints(mirror) }
+    ? {
+      frame: Number(root.dataset.frame), joints: clip.clip.joints.map((j) => j.name), pose: drawnJoints(main)!, ghost: drawnJoints(ghost), mirror: drawnJoints(mirror),
+      hidden: clip.clip.joints.filter((_, k) => hiddenJoint[k]).map((j) => j.name),
+      bones: boneList.map(([p, c]) => [clip!.clip.joints[p]!.name, clip!.clip.joints[c]!.name] as [string, string]),
+    }
     : null));
 
   return {

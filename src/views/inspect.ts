@@ -15,6 +15,9 @@ export interface FigureProbe {
   ghost: number[][] | null;
   /** The mirror ghost (W Ψ at the same moment), when shown. */
   mirror: number[][] | null;
+  /** Joints left undrawn (outside the model: eyes, fingers), and the bones drawn. */
+  hidden: string[];
+  bones: [string, string][];
 }
 
 export interface PageProbes {

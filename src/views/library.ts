@@ -59,6 +59,22 @@ export function mountGallery(container: HTMLElement, items: readonly GalleryItem
   };
 }
 
+/**
+ * Names that tell clips apart: a name opened more than once gets its order (“walk.bvh (2)”) and
+ * the files it came from (a different skeleton, a different folder's copy).
+ */
+export function clipLabels(clips: readonly { name: string; files: readonly string[] }[]): { name: string; from: string | null }[] {
+  const total = new Map<string, number>();
+  for (const c of clips) total.set(c.name, (total.get(c.name) ?? 0) + 1);
+  const seen = new Map<string, number>();
+  return clips.map((c) => {
+    if (total.get(c.name)! < 2) return { name: c.name, from: null };
+    const k = (seen.get(c.name) ?? 0) + 1;
+    seen.set(c.name, k);
+    return { name: `${c.name} (${k})`, from: c.files.length ? `from ${c.files.join(' + ')}` : null };
+  });
+}
+
 export interface ClipList {
   update(clips: readonly PageClip[], currentId: string | null): void;
 }
@@ -80,13 +96,14 @@ export function mountClipList(container: HTMLElement, on: { select(id: string): 
         root.innerHTML = '<li class="empty">No files yet: drop CMU .asf + .amc or .bvh files anywhere, or use “Open files”.</li>';
         return;
       }
-      root.innerHTML = clips.map((c) => `
+      const labels = clipLabels(clips);
+      root.innerHTML = clips.map((c, k) => `
         <li class="${c.id === currentId ? 'current' : ''}">
-          <button type="button" class="clip" data-id="${esc(c.id)}" aria-pressed="${c.id === currentId}">
-            <span class="clip-name">${esc(c.name)}</span>
-            <span class="clip-meta">${c.nFrames} frames · ${c.fps} fps · ${(c.nFrames / c.fps).toFixed(1)} s${c.origin === 'synth' ? ' · synthetic' : ''}</span>
+          <button type="button" class="clip" data-id="${esc(c.id)}" aria-pressed="${c.id === currentId}" title="${esc(c.files.join(' + '))}">
+            <span class="clip-name">${esc(labels[k]!.name)}</span>
+            <span class="clip-meta">${c.nFrames} frames · ${c.fps} fps · ${(c.nFrames / c.fps).toFixed(1)} s${c.origin === 'synth' ? ' · synthetic' : ''}${labels[k]!.from ? ` · ${esc(labels[k]!.from!)}` : ''}</span>
           </button>
-          <button type="button" class="remove" data-act="remove" data-id="${esc(c.id)}" aria-label="Remove ${esc(c.name)}" title="Remove">×</button>
+          <button type="button" class="remove" data-act="remove" data-id="${esc(c.id)}" aria-label="Remove ${esc(labels[k]!.name)}" title="Remove">×</button>
         </li>`).join('');
     },
   };

@@ -93,12 +93,15 @@ export interface TriangleView {
   /** Shows frames [from, to) across the plot. */
   showRange(from: number, to: number): void;
   exportPng(): Promise<void>;
-  exportNpy(): Promise<void>;
+  /** D and D* of the visible range as .npy: subsampled like the view, or at every frame. */
+  exportNpy(full?: boolean): Promise<void>;
   on<K extends keyof TriangleEvents>(event: K, fn: (e: TriangleEvents[K]) => void): () => void;
   destroy(): void;
 }
 
 const MARGIN = PLOT_MARGIN;
+/** Cells per exported array at most (~64 MB of float32). */
+const NPY_MAX_CELLS = 16e6;
 
 /** A cached tile's bitmap, coloured under one colour version. */
 interface TileBitmap { canvas: HTMLCanvasElement; colourVersion: number }
@@ -132,6 +135,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
       <div class="export" role="group" aria-label="Export">
         <button type="button" data-act="png" data-testid="export-png" title="The plot as shown, as PNG">PNG</button>
         <button type="button" data-act="npy" data-testid="export-npy" title="D and D* of the visible range, as NumPy .npy">NPY</button>
+        <button type="button" data-act="npy-full" data-testid="export-npy-full" title="D and D* of the visible range at every frame" hidden>NPY, every frame</button>
+        <span class="npy-note muted" data-testid="npy-note" hidden></span>
       </div>
     </div>
     <div class="tri-body">
@@ -168,6 +173,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   const thetaOut = root.querySelector<HTMLOutputElement>('[data-testid="theta-value"]')!;
   const thetaAuto = root.querySelector<HTMLInputElement>('[data-testid="theta-auto"]')!;
   const legendCanvas = root.querySelector<HTMLCanvasElement>('.tri-legend canvas')!;
+  const npyNote = root.querySelector<HTMLElement>('[data-testid="npy-note"]')!;
+  const npyFull = root.querySelector<HTMLButtonElement>('[data-testid="export-npy-full"]')!;
   if (options.legend === false) root.querySelector<HTMLElement>('.tri-legend')!.hidden = true;
 
   const gAxisTop = svg.append('g').attr('class', 'axis axis-frames');
@@ -279,9 +286,32 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     return bm.canvas;
   }
 
+  /** The NPY export's step for the view shown (1: every frame), and the full-resolution step. */
+  function npyStep(full: boolean): { step: number; v: ReturnType<typeof visibleRange> } {
+    const v = visibleRange(vp, source!.n);
+    let step = full ? 1 : targetStep(vp, dpr, tiles.overviewStep);
+    // Keep each array under ~64 MB.
+    if (!full) while (Math.ceil((v.i1 - v.i0) / step) * Math.ceil((v.j1 - v.j0) / step) > NPY_MAX_CELLS) step *= 2;
+    return { step, v };
+  }
+
+  /** Says in the toolbar when NPY is subsampled, and offers every frame where that fits. */
+  function updateNpyNote(): void {
+    if (!source) { npyNote.hidden = true; npyFull.hidden = true; return; }
+    const { step, v } = npyStep(false);
+    const fullCells = (v.i1 - v.i0) * (v.j1 - v.j0);
+    npyNote.hidden = npyFull.hidden = step === 1;
+    npyNote.textContent = step > 1 ? `NPY at this zoom: 1 frame in ${step}` : '';
+    npyFull.disabled = fullCells > NPY_MAX_CELLS;
+    npyFull.title = npyFull.disabled
+      ? `Every frame of ${v.j1 - v.i0} frames is too large; zoom in to about ${Math.floor(Math.sqrt(NPY_MAX_CELLS))} frames`
+      : `D and D* of frames ${v.i0}–${v.j1 - 1} at every frame (${((fullCells * 4) / 1e6).toFixed(0)} MB each)`;
+  }
+
   /** Tells the views aligned with the plot's time axis (speed track, motif band, highlights). */
   function emitView(): void {
     if (!source) return;
+    updateNpyNote();
     emit('view', { ...visibleFrames(vp, source.n), viewport: vp });
   }
 
@@ -645,6 +675,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     else if (act === 'reset') resetZoom();
     else if (act === 'png') void exportPng();
     else if (act === 'npy') void exportNpy();
+    else if (act === 'npy-full') void exportNpy(true);
   });
 
   const resize = new ResizeObserver(() => layout());
@@ -728,12 +759,9 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     return (source?.label ?? 'plot').replace(/\.[a-z0-9]+$/i, '').replace(/[^\w.-]+/g, '_');
   }
 
-  async function exportNpy(): Promise<void> {
+  async function exportNpy(full = false): Promise<void> {
     if (!source) return;
-    const v = visibleRange(vp, source.n);
-    let step = targetStep(vp, dpr, tiles.overviewStep);
-    // Keep each array under ~64 MB.
-    while (Math.ceil((v.i1 - v.i0) / step) * Math.ceil((v.j1 - v.j0) / step) > 16e6) step *= 2;
+    const { step, v } = npyStep(full);
     const req: TileRequest = { i0: v.i0, i1: v.i1, j0: v.j0, j1: v.j1, step };
     const r = await source.tile(req, new AbortController().signal);
     const [na, nb] = source.kind === 'distance' ? ['D', 'Dstar'] : ['Z', 'Zstar'];
