@@ -1,7 +1,8 @@
 /**
  * The stick figure (three.js): bones as shaded cylinders from the clip's joint positions,
  * left limbs amber and right limbs violet, a floor grid, an orbit camera that follows the
- * root. Optional: a ghost pose (frame j of a hovered plot cell), the mirror ghost (W Ψ at the
+ * root. Optional: a ghost pose (frame j of a hovered plot cell, turned and moved onto the
+ * figure's root and heading unless asked for where it really was), the mirror ghost (W Ψ at the
  * same time, drawn by reflecting the pose in the body's sagittal plane and swapping left and
  * right) and the root's trail on the floor.
  *
@@ -15,12 +16,18 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { PageClip } from '../app/clipData';
+import { overviewTrail, trailWindow } from '../mocap/rootTrail';
 import { registerProbe } from './inspect';
 
 export interface FigureOptions {
   mirror: boolean;
   trail: boolean;
   follow: boolean;
+  /**
+   * Draw the ghost where the body really was at frame j. Off (the default), the ghost stands on
+   * the figure's root facing its heading: the comparison Ψ makes, which removes both.
+   */
+  ghostActual: boolean;
 }
 
 export interface StickFigure {
@@ -38,6 +45,13 @@ export interface StickFigure {
 export const SIDE_COLOURS = { left: '#ffb347', right: '#9d8cff', axial: '#e6e9ef' } as const;
 
 const BONE_RADIUS = 0.022;
+/** Side of the floor grid (m); the fog fades it out before its edge. */
+const FLOOR_SIZE = 24;
+/** The trail's overview points, and the stretch (s either side of the frame) drawn in full. */
+const TRAIL_OVERVIEW_POINTS = 1000;
+const TRAIL_DETAIL_SECONDS = 4;
+/** Joints outside the 15-joint model that the figure leaves out (with everything under them). */
+const OUTSIDE_MODEL = /eye|thumb|index|mid\d|ring|pinky|finger/i;
 const JOINT_RADIUS = 0.03;
 
 interface Skeleton3D {
@@ -116,7 +130,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   const sun = new DirectionalLight('#ffffff', 1.6);
   sun.position.set(3, 6, 4);
   scene.add(sun);
-  let grid = floorGrid(12, 0, 0);
+  let grid = floorGrid(FLOOR_SIZE, 0, 0);
   scene.add(grid);
 
   const controls = renderer ? new OrbitControls(camera, renderer.domElement) : null;
@@ -141,17 +155,24 @@ export function mountFigure(container: HTMLElement): StickFigure {
   let clip: PageClip | null = null;
   let frame = 0;
   let ghostFrame: number | null = null;
-  const opts: FigureOptions = { mirror: false, trail: true, follow: true };
+  const opts: FigureOptions = { mirror: false, trail: true, follow: true, ghostActual: false };
   let main: Skeleton3D | null = null;
   let ghost: Skeleton3D | null = null;
   let mirror: Skeleton3D | null = null;
   let trail: Line | null = null;
+  let trailDetail: Line | null = null;
+  let gridCentre: [number, number] = [0, 0];
   let boneList: Array<[number, number]> = [];
   let headBone = -1;
+  let hiddenJoint: boolean[] = [];
+  /** Highest joint height over the clip (m), for framing. */
+  let clipTop = 1.8;
+  const topProbe = new Vector3();
   let lastRoot: Vector3 | null = null;
   let queued = false;
   let renders = 0;
   const mirrorBuf = { p: new Float32Array(0) };
+  const ghostBuf = { p: new Float32Array(0) };
   const sizeBuf = new Vector2();
 
   function makeSkeleton(material: MeshLambertMaterial | MeshBasicMaterial, coloured: boolean): Skeleton3D {
@@ -188,6 +209,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   const b = new Vector3();
   const d = new Vector3();
   const scl = new Vector3();
+  const zero = new Vector3(0, 0, 0);
 
   /** Poses a skeleton from positions p (joints × 3) starting at offset o. */
   function pose(s: Skeleton3D, p: Float32Array, o: number): void {
@@ -207,7 +229,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
     q.identity();
     for (let j = 0; j < nj; j++) {
       a.set(p[o + j * 3]!, p[o + j * 3 + 1]!, p[o + j * 3 + 2]!);
-      m.compose(a, q, scl);
+      m.compose(a, q, hiddenJoint[j] ? zero : scl);
       s.joints.setMatrixAt(j, m);
     }
     s.joints.instanceMatrix.needsUpdate = true;
@@ -250,22 +272,70 @@ export function mountFigure(container: HTMLElement): StickFigure {
     return out;
   }
 
+  /**
+   * Frame j's pose as Ψ compares it with frame i's (docs/conventions.md §2: heading and
+   * horizontal position removed): turned about the vertical through its root by the heading
+   * difference and moved onto frame i's root. Heights are kept.
+   */
+  function alignedGhost(j: number, i: number): Float32Array {
+    const c = clip!;
+    const nj = c.clip.joints.length;
+    if (ghostBuf.p.length !== nj * 3) ghostBuf.p = new Float32Array(nj * 3);
+    const out = ghostBuf.p;
+    const P = c.positions;
+    const oj = j * nj * 3;
+    const oi = i * nj * 3;
+    const dh = (c.state.heading[i] ?? 0) - (c.state.heading[j] ?? 0);
+    const cos = Math.cos(dh);
+    const sin = Math.sin(dh);
+    const rxj = P[oj]!, rzj = P[oj + 2]!, rxi = P[oi]!, rzi = P[oi + 2]!;
+    for (let k = 0; k < nj; k++) {
+      const x = P[oj + k * 3]! - rxj;
+      const z = P[oj + k * 3 + 2]! - rzj;
+      out[k * 3] = rxi + x * cos + z * sin;
+      out[k * 3 + 1] = P[oj + k * 3 + 1]!;
+      out[k * 3 + 2] = rzi - x * sin + z * cos;
+    }
+    return out;
+  }
+
+  /**
+   * The trail: a thinned overview of the whole track, and the full track uploaded once of
+   * which only the stretch around the current frame is drawn (src/mocap/rootTrail.ts).
+   */
   function buildTrail(): void {
-    if (trail) { scene.remove(trail); trail.geometry.dispose(); trail = null; }
+    for (const t of [trail, trailDetail]) if (t) { scene.remove(t); t.geometry.dispose(); }
+    trail = trailDetail = null;
     if (!clip) return;
     const n = clip.nFrames;
-    const pts = new Float32Array(n * 3);
     const xz = clip.state.rootXZ;
+    const og = new BufferGeometry();
+    og.setAttribute('position', new Float32BufferAttribute(overviewTrail(xz, n, TRAIL_OVERVIEW_POINTS, 0.004), 3));
+    trail = new Line(og, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.45 }));
+    const pts = new Float32Array(n * 3);
     for (let f = 0; f < n; f++) {
       pts[f * 3] = xz[f * 2]!;
-      pts[f * 3 + 1] = 0.004;
+      pts[f * 3 + 1] = 0.006;
       pts[f * 3 + 2] = xz[f * 2 + 1]!;
     }
-    const g = new BufferGeometry();
-    g.setAttribute('position', new Float32BufferAttribute(pts, 3));
-    trail = new Line(g, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.8 }));
-    trail.visible = opts.trail;
-    scene.add(trail);
+    const dg = new BufferGeometry();
+    dg.setAttribute('position', new Float32BufferAttribute(pts, 3));
+    trailDetail = new Line(dg, new LineBasicMaterial({ color: '#7aa2f7', transparent: true, opacity: 0.85 }));
+    trailDetail.frustumCulled = false;
+    trail.visible = trailDetail.visible = opts.trail;
+    scene.add(trail, trailDetail);
+  }
+
+  /** Re-centres the fixed-size floor under the figure when it has walked away from its middle. */
+  function keepFloorUnder(x: number, z: number): void {
+    const cx = Math.round(x);
+    const cz = Math.round(z);
+    if (Math.abs(cx - gridCentre[0]) < FLOOR_SIZE / 4 && Math.abs(cz - gridCentre[1]) < FLOOR_SIZE / 4) return;
+    scene.remove(grid);
+    grid.geometry.dispose();
+    grid = floorGrid(FLOOR_SIZE, cx, cz);
+    gridCentre = [cx, cz];
+    scene.add(grid);
   }
 
   function requestRender(): void {
@@ -307,7 +377,11 @@ export function mountFigure(container: HTMLElement): StickFigure {
       if (ghost) {
         ghost.bones.visible = ghost.joints.visible = showGhost;
         ghost.head.visible = showGhost && headBone >= 0;
-        if (showGhost) pose(ghost, P, Math.max(0, Math.min(clip.nFrames - 1, ghostFrame!)) * nj * 3);
+        if (showGhost) {
+          const j = Math.max(0, Math.min(clip.nFrames - 1, ghostFrame!));
+          if (opts.ghostActual) pose(ghost, P, j * nj * 3);
+          else pose(ghost, alignedGhost(j, f), 0);
+        }
       }
       if (mirror) {
         mirror.bones.visible = mirror.joints.visible = opts.mirror;
@@ -315,7 +389,16 @@ export function mountFigure(container: HTMLElement): StickFigure {
         if (opts.mirror) pose(mirror, mirrorPositions(f), 0);
       }
       if (trail) trail.visible = opts.trail;
+      if (trailDetail) {
+        trailDetail.visible = opts.trail;
+        const w = trailWindow(f, clip.nFrames, Math.round(TRAIL_DETAIL_SECONDS * clip.fps));
+        trailDetail.geometry.setDrawRange(w.start, w.count);
+      }
+      keepFloorUnder(P[f * nj * 3]!, P[f * nj * 3 + 2]!);
       root.dataset.frame = String(f);
+      // Where the clip's highest point would appear above the root (0 top edge … 1 bottom).
+      topProbe.set(P[f * nj * 3]!, clipTop, P[f * nj * 3 + 2]!).project(camera);
+      root.dataset.viewTop = ((1 - topProbe.y) / 2).toFixed(3);
       if (showGhost) root.dataset.ghostFrame = String(ghostFrame); else delete root.dataset.ghostFrame;
     }
     renderer.render(scene, camera);
@@ -333,8 +416,14 @@ export function mountFigure(container: HTMLElement): StickFigure {
     const joints = next.clip.joints;
     boneList = [];
     headBone = -1;
+    // Eyes, fingers and thumbs (BVH skeletons carry them; ASF hands end in two short ones) are
+    // outside the thesis's model and drawn as a tangle at this size: neither bones nor joints.
+    hiddenJoint = joints.map(() => false);
     joints.forEach((j, k) => {
-      if (j.parent < 0) return;
+      hiddenJoint[k] = OUTSIDE_MODEL.test(j.name) || (j.parent >= 0 && hiddenJoint[j.parent]!);
+    });
+    joints.forEach((j, k) => {
+      if (j.parent < 0 || hiddenJoint[k]) return;
       const s = j.segment;
       if (Math.hypot(s[0], s[1], s[2]) * next.clip.metresPerUnit < 1e-4) return;
       if (j.canonical === 'head') headBone = boneList.length;
@@ -343,24 +432,28 @@ export function mountFigure(container: HTMLElement): StickFigure {
     main = makeSkeleton(solid, true);
     ghost = makeSkeleton(ghostMat, false);
     mirror = makeSkeleton(mirrorMat as unknown as MeshLambertMaterial, false);
-    // A floor under the whole trail, with room around it for the camera's view.
-    const xz = next.state.rootXZ;
-    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-    for (let f = 0; f < next.nFrames; f++) {
-      x0 = Math.min(x0, xz[f * 2]!); x1 = Math.max(x1, xz[f * 2]!);
-      z0 = Math.min(z0, xz[f * 2 + 1]!); z1 = Math.max(z1, xz[f * 2 + 1]!);
-    }
+    // A floor of fixed size under the figure (it follows the figure: its cost does not grow with
+    // how far the clip travels); the fog hides its edge.
     scene.remove(grid);
     grid.geometry.dispose();
-    const span = Math.max(10, Math.ceil(Math.max(x1 - x0, z1 - z0) + 10));
-    grid = floorGrid(span, Math.round((x0 + x1) / 2), Math.round((z0 + z1) / 2));
+    gridCentre = [Math.round(next.positions[0]!), Math.round(next.positions[2]!)];
+    grid = floorGrid(FLOOR_SIZE, gridCentre[0], gridCentre[1]);
     scene.add(grid);
     const nj = joints.length;
     const P = next.positions;
     const r = new Vector3(P[0]!, 0, P[2]!);
+    // The whole clip's height (hands raised at some point, a jump), not the first frame's.
     let minY = Infinity;
     let maxY = -Infinity;
-    for (let j = 0; j < nj; j++) { minY = Math.min(minY, P[j * 3 + 1]!); maxY = Math.max(maxY, P[j * 3 + 1]!); }
+    const every = Math.max(1, Math.floor(next.nFrames / 2000));
+    for (let f = 0; f < next.nFrames; f += every) {
+      for (let j = 0; j < nj; j++) {
+        const y = P[(f * nj + j) * 3 + 1]!;
+        if (Number.isFinite(y)) { minY = Math.min(minY, y); maxY = Math.max(maxY, y); }
+      }
+    }
+    minY = Math.min(0, minY);
+    if (Number.isFinite(maxY)) clipTop = maxY;
     const height = Number.isFinite(maxY - minY) ? Math.max(0.5, maxY - minY) : 1.7;
     const facing = next.state.heading[0] ?? 0;
     // Three-quarter view from the front (+z is forward in CMU data).
@@ -391,7 +484,11 @@ export function mountFigure(container: HTMLElement): StickFigure {
     return out;
   }
   registerProbe('figure', () => (clip && main && root.dataset.frame !== undefined
-    ? { frame: Number(root.dataset.frame), joints: clip.clip.joints.map((j) => j.name), pose: drawnJoints(main)!, ghost: drawnJoints(ghost), mirror: drawnJoints(mirror) }
+    ? {
+      frame: Number(root.dataset.frame), joints: clip.clip.joints.map((j) => j.name), pose: drawnJoints(main)!, ghost: drawnJoints(ghost), mirror: drawnJoints(mirror),
+      hidden: clip.clip.joints.filter((_, k) => hiddenJoint[k]).map((j) => j.name),
+      bones: boneList.map(([p, c]) => [clip!.clip.joints[p]!.name, clip!.clip.joints[c]!.name] as [string, string]),
+    }
     : null));
 
   return {

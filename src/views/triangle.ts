@@ -34,7 +34,7 @@ import {
 import { screenOverviewStep, targetStep } from '../similarity/tilePyramid';
 import { TileScheduler, type CachedTile } from '../similarity/tileScheduler';
 import { downloadBlob } from './download';
-import { overlayPoint, PLOT_MARGIN, spanPath } from './plotOverlay';
+import { PLOT_MARGIN, spanPath, visiblePolyline } from './plotOverlay';
 
 export interface TriangleOptions {
   /** Heading shown over the toolbar (omit for none). */
@@ -43,8 +43,13 @@ export interface TriangleOptions {
   legend?: boolean;
   /** Plot height as a fraction of its width (default ½, the triangle's own shape). */
   aspect?: number;
-  /** Cap on the plot height in CSS pixels (default none). */
+  /**
+   * Cap on the plot height in CSS pixels (default none). A capped plot narrows to the
+   * triangle's own shape, so at fit view its axis spans the clip and nothing else.
+   */
   maxHeight?: number;
+  /** What the read-out says before anything is hovered (default: the figure takes both poses). */
+  hoverHint?: string;
 }
 
 export interface HoverInfo {
@@ -88,12 +93,15 @@ export interface TriangleView {
   /** Shows frames [from, to) across the plot. */
   showRange(from: number, to: number): void;
   exportPng(): Promise<void>;
-  exportNpy(): Promise<void>;
+  /** D and D* of the visible range as .npy: subsampled like the view, or at every frame. */
+  exportNpy(full?: boolean): Promise<void>;
   on<K extends keyof TriangleEvents>(event: K, fn: (e: TriangleEvents[K]) => void): () => void;
   destroy(): void;
 }
 
 const MARGIN = PLOT_MARGIN;
+/** Cells per exported array at most (~64 MB of float32). */
+const NPY_MAX_CELLS = 16e6;
 
 /** A cached tile's bitmap, coloured under one colour version. */
 interface TileBitmap { canvas: HTMLCanvasElement; colourVersion: number }
@@ -127,6 +135,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
       <div class="export" role="group" aria-label="Export">
         <button type="button" data-act="png" data-testid="export-png" title="The plot as shown, as PNG">PNG</button>
         <button type="button" data-act="npy" data-testid="export-npy" title="D and D* of the visible range, as NumPy .npy">NPY</button>
+        <button type="button" data-act="npy-full" data-testid="export-npy-full" title="D and D* of the visible range at every frame" hidden>NPY, every frame</button>
+        <span class="npy-note muted" data-testid="npy-note" hidden></span>
       </div>
     </div>
     <div class="tri-body">
@@ -163,6 +173,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   const thetaOut = root.querySelector<HTMLOutputElement>('[data-testid="theta-value"]')!;
   const thetaAuto = root.querySelector<HTMLInputElement>('[data-testid="theta-auto"]')!;
   const legendCanvas = root.querySelector<HTMLCanvasElement>('.tri-legend canvas')!;
+  const npyNote = root.querySelector<HTMLElement>('[data-testid="npy-note"]')!;
+  const npyFull = root.querySelector<HTMLButtonElement>('[data-testid="export-npy-full"]')!;
   if (options.legend === false) root.querySelector<HTMLElement>('.tri-legend')!.hidden = true;
 
   const gAxisTop = svg.append('g').attr('class', 'axis axis-frames');
@@ -274,9 +286,32 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     return bm.canvas;
   }
 
+  /** The NPY export's step for the view shown (1: every frame), and the full-resolution step. */
+  function npyStep(full: boolean): { step: number; v: ReturnType<typeof visibleRange> } {
+    const v = visibleRange(vp, source!.n);
+    let step = full ? 1 : targetStep(vp, dpr, tiles.overviewStep);
+    // Keep each array under ~64 MB.
+    if (!full) while (Math.ceil((v.i1 - v.i0) / step) * Math.ceil((v.j1 - v.j0) / step) > NPY_MAX_CELLS) step *= 2;
+    return { step, v };
+  }
+
+  /** Says in the toolbar when NPY is subsampled, and offers every frame where that fits. */
+  function updateNpyNote(): void {
+    if (!source) { npyNote.hidden = true; npyFull.hidden = true; return; }
+    const { step, v } = npyStep(false);
+    const fullCells = (v.i1 - v.i0) * (v.j1 - v.j0);
+    npyNote.hidden = npyFull.hidden = step === 1;
+    npyNote.textContent = step > 1 ? `NPY at this zoom: 1 frame in ${step}` : '';
+    npyFull.disabled = fullCells > NPY_MAX_CELLS;
+    npyFull.title = npyFull.disabled
+      ? `Every frame of ${v.j1 - v.i0} frames is too large; zoom in to about ${Math.floor(Math.sqrt(NPY_MAX_CELLS))} frames`
+      : `D and D* of frames ${v.i0}–${v.j1 - 1} at every frame (${((fullCells * 4) / 1e6).toFixed(0)} MB each)`;
+  }
+
   /** Tells the views aligned with the plot's time axis (speed track, motif band, highlights). */
   function emitView(): void {
     if (!source) return;
+    updateNpyNote();
     emit('view', { ...visibleFrames(vp, source.n), viewport: vp });
   }
 
@@ -284,9 +319,12 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   function layout(): void {
     const box = plot.getBoundingClientRect();
     const outer = Math.max(120, Math.floor(box.width));
-    const w = Math.max(60, outer - MARGIN.left - MARGIN.right);
+    let w = Math.max(60, outer - MARGIN.left - MARGIN.right);
     let h = Math.round(w * aspect);
-    if (options.maxHeight) h = Math.min(h, options.maxHeight);
+    if (options.maxHeight && h > options.maxHeight) {
+      h = options.maxHeight;
+      w = Math.round(h / aspect);
+    }
     h = Math.max(40, h);
     dpr = Math.max(1, Math.min(3, window.devicePixelRatio || 1));
     plot.style.height = `${h + MARGIN.top + MARGIN.bottom}px`;
@@ -296,8 +334,9 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     canvas.style.height = `${h}px`;
     canvas.width = Math.round(w * dpr);
     canvas.height = Math.round(h * dpr);
-    svg.attr('width', outer).attr('height', h + MARGIN.top + MARGIN.bottom);
-    marksSvg.attr('width', outer).attr('height', h + MARGIN.top + MARGIN.bottom);
+    const full = w + MARGIN.left + MARGIN.right;
+    svg.attr('width', full).attr('height', h + MARGIN.top + MARGIN.bottom);
+    marksSvg.attr('width', full).attr('height', h + MARGIN.top + MARGIN.bottom);
     clipRect.attr('x', MARGIN.left).attr('y', MARGIN.top).attr('width', w).attr('height', h);
     if (source) {
       vp = resizeViewport(vp, w, h, source.n);
@@ -415,14 +454,14 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     labels.select('.lbl-left').attr('transform', `translate(11,${MARGIN.top + vp.height / 2}) rotate(-90)`).attr('text-anchor', 'middle');
   }
 
-  const pt = (x: number, h: number) => overlayPoint(vp, x, h);
 
   function drawMarks(): void {
     const n = source?.n ?? 0;
     if (source && cursor !== null && cursor >= 0 && cursor < n) {
       const c = cursor;
       // Every cell that involves frame c: (c, j) up to the right, (i, c) up to the left.
-      cursorPath.attr('d', `M${pt(c / 2, c / 2)}L${pt(c, 0)}L${pt((c + n - 1) / 2, (n - 1 - c) / 2)}`).attr('visibility', 'visible');
+      const d = visiblePolyline(vp, [{ x: c / 2, h: c / 2 }, { x: c, h: 0 }, { x: (c + n - 1) / 2, h: (n - 1 - c) / 2 }]);
+      cursorPath.attr('d', d || null).attr('visibility', d ? 'visible' : 'hidden');
       const base = toScreen(vp, c, 0);
       const bx = base.px + MARGIN.left;
       const by = base.py + MARGIN.top;
@@ -438,7 +477,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     } else selectionPath.attr('visibility', 'hidden');
     if (source && hover) {
       const { i, j } = hover;
-      hoverPath.attr('d', `M${pt(i, 0)}L${pt((i + j) / 2, (j - i) / 2)}L${pt(j, 0)}`).attr('visibility', 'visible');
+      hoverPath.attr('d', visiblePolyline(vp, [{ x: i, h: 0 }, { x: (i + j) / 2, h: (j - i) / 2 }, { x: j, h: 0 }]) || null).attr('visibility', 'visible');
       const p = cellCentre(vp, i, j);
       hoverDot.attr('cx', p.px + MARGIN.left).attr('cy', p.py + MARGIN.top).attr('visibility', 'visible');
     } else {
@@ -458,7 +497,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   function updateReadout(): void {
     const h = hoverInfo();
     if (!h || !source) {
-      readout.innerHTML = source ? '<span class="muted">Point at the plot: the figure takes both poses.</span>' : '';
+      readout.innerHTML = source ? `<span class="muted">${options.hoverHint ?? 'Point at the plot: the figure takes both poses.'}</span>` : '';
       return;
     }
     const fps = source.fps;
@@ -494,7 +533,14 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   }
 
   // ---- interaction
-  let drag: { x: number; y: number; vp: Viewport; moved: boolean; id: number } | null = null;
+  // Mouse: move to hover, drag to pan, click to pick. Touch: drag to pan, pinch to zoom, tap to
+  // pick, press and hold (then slide) to hover: the figure takes both poses while the finger rests.
+  let drag: { x: number; y: number; vp: Viewport; moved: boolean; id: number; touch: boolean; holding: boolean } | null = null;
+  let holdTimer: ReturnType<typeof setTimeout> | null = null;
+  const touches = new Map<number, { px: number; py: number }>();
+  let pinch: { dist: number; vp: Viewport } | null = null;
+  /** How long a finger rests before it hovers instead of panning. */
+  const HOLD_MS = 380;
 
   function localPoint(ev: { clientX: number; clientY: number }): { px: number; py: number } {
     const r = canvas.getBoundingClientRect();
@@ -511,30 +557,75 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     schedule();
   }
 
+  function cancelHold(): void {
+    if (holdTimer !== null) clearTimeout(holdTimer);
+    holdTimer = null;
+  }
+
+  function pinchSpread(): { dist: number; px: number; py: number } {
+    const [p, q] = [...touches.values()] as [{ px: number; py: number }, { px: number; py: number }];
+    return { dist: Math.max(1, Math.hypot(p.px - q.px, p.py - q.py)), px: (p.px + q.px) / 2, py: (p.py + q.py) / 2 };
+  }
+
   plot.addEventListener('pointerdown', (ev) => {
     if (ev.button !== 0) return;
     plot.focus({ preventScroll: true });
     const p = localPoint(ev);
-    drag = { x: p.px, y: p.py, vp, moved: false, id: ev.pointerId };
+    const touch = ev.pointerType === 'touch' || ev.pointerType === 'pen';
+    if (touch) {
+      touches.set(ev.pointerId, p);
+      if (touches.size === 2) {
+        // A second finger: pinch, and no tap or hold from the first.
+        cancelHold();
+        drag = null;
+        pinch = { dist: pinchSpread().dist, vp };
+        return;
+      }
+      // A new touch clears the hover a previous hold left.
+      if (hover) setHoverCell(null, true);
+    }
+    drag = { x: p.px, y: p.py, vp, moved: false, id: ev.pointerId, touch, holding: false };
     plot.setPointerCapture(ev.pointerId);
+    if (touch) {
+      cancelHold();
+      holdTimer = setTimeout(() => {
+        holdTimer = null;
+        if (!drag || drag.moved || !source) return;
+        drag.holding = true;
+        plot.classList.add('holding');
+        setHoverCell(cellAt(vp, drag.x, drag.y, source.n), true);
+      }, HOLD_MS);
+    }
   });
   plot.addEventListener('pointermove', (ev) => {
     if (!source) return;
     const p = localPoint(ev);
+    if (touches.has(ev.pointerId)) touches.set(ev.pointerId, p);
+    if (pinch && touches.size >= 2) {
+      const sp = pinchSpread();
+      setViewport(zoomAt(pinch.vp, sp.dist / pinch.dist, sp.px, sp.py, source.n));
+      return;
+    }
     if (drag && drag.id === ev.pointerId) {
       const dx = p.px - drag.x;
       const dy = p.py - drag.y;
-      if (!drag.moved && Math.hypot(dx, dy) > 4) { drag.moved = true; plot.classList.add('dragging'); }
+      if (drag.holding) { setHoverCell(cellAt(vp, p.px, p.py, source.n), true); return; }
+      if (!drag.moved && Math.hypot(dx, dy) > (drag.touch ? 8 : 4)) { drag.moved = true; cancelHold(); plot.classList.add('dragging'); }
       if (drag.moved) { setViewport(panBy(drag.vp, dx, dy, source.n)); return; }
+      if (drag.touch) return;
     }
+    if (ev.pointerType === 'touch') return;
     setHoverCell(cellAt(vp, p.px, p.py, source.n), true);
   });
   const endDrag = (ev: PointerEvent) => {
+    touches.delete(ev.pointerId);
+    if (pinch) { if (touches.size < 2) pinch = null; drag = null; return; }
+    cancelHold();
     if (!drag || drag.id !== ev.pointerId) return;
-    const wasClick = !drag.moved;
+    const wasTap = !drag.moved && !drag.holding;
     drag = null;
-    plot.classList.remove('dragging');
-    if (wasClick && source && ev.type === 'pointerup') {
+    plot.classList.remove('dragging', 'holding');
+    if (wasTap && source && ev.type === 'pointerup') {
       const p = localPoint(ev);
       const c = cellAt(vp, p.px, p.py, source.n);
       if (c) emit('pick', c);
@@ -542,7 +633,8 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
   };
   plot.addEventListener('pointerup', endDrag);
   plot.addEventListener('pointercancel', endDrag);
-  plot.addEventListener('pointerleave', () => { if (!drag) setHoverCell(null, true); });
+  // A finger lifted after a hold leaves its hover (the two poses) until the next touch.
+  plot.addEventListener('pointerleave', (ev) => { if (!drag && ev.pointerType !== 'touch') setHoverCell(null, true); });
   plot.addEventListener('wheel', (ev) => {
     if (!source) return;
     ev.preventDefault();
@@ -583,6 +675,7 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     else if (act === 'reset') resetZoom();
     else if (act === 'png') void exportPng();
     else if (act === 'npy') void exportNpy();
+    else if (act === 'npy-full') void exportNpy(true);
   });
 
   const resize = new ResizeObserver(() => layout());
@@ -666,12 +759,9 @@ export function mountTriangle(container: HTMLElement, options: TriangleOptions =
     return (source?.label ?? 'plot').replace(/\.[a-z0-9]+$/i, '').replace(/[^\w.-]+/g, '_');
   }
 
-  async function exportNpy(): Promise<void> {
+  async function exportNpy(full = false): Promise<void> {
     if (!source) return;
-    const v = visibleRange(vp, source.n);
-    let step = targetStep(vp, dpr, tiles.overviewStep);
-    // Keep each array under ~64 MB.
-    while (Math.ceil((v.i1 - v.i0) / step) * Math.ceil((v.j1 - v.j0) / step) > 16e6) step *= 2;
+    const { step, v } = npyStep(full);
     const req: TileRequest = { i0: v.i0, i1: v.i1, j0: v.j0, j1: v.j1, step };
     const r = await source.tile(req, new AbortController().signal);
     const [na, nb] = source.kind === 'distance' ? ['D', 'Dstar'] : ['Z', 'Zstar'];

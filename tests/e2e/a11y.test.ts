@@ -27,7 +27,7 @@ describe('keyboard and accessibility', () => {
   let s: Session;
 
   beforeAll(async () => {
-    s = await openBrowser({ width: 1440, height: 900 }, ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream']);
+    s = await openBrowser({ width: 1440, height: 900 }, { args: ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream'] });
     await s.page.goto(site.isolated);
     await waitStatus(s.page, /^walking — .* ready$/);
     await waitPlotComplete(s.page);

@@ -19,16 +19,20 @@ export interface Session {
   close(): Promise<void>;
 }
 
-/** `extraArgs`: more Chromium switches (e.g. a fake camera). */
-export async function openBrowser(viewport = { width: 1280, height: 720 }, extraArgs: string[] = []): Promise<Session> {
+/**
+ * `touch`: a phone's touch screen (touch events, `pointerType` touch) instead of a mouse;
+ * `args`: more Chromium switches (e.g. a fake camera).
+ */
+export async function openBrowser(viewport = { width: 1280, height: 720 }, opts: { touch?: boolean; args?: string[] } = {}): Promise<Session> {
   const dir = mkdtempSync(join(tmpdir(), 'pp-e2e-'));
   const context = await chromium.launchPersistentContext(dir, {
     executablePath: '/usr/bin/chromium',
     headless: true,
     viewport,
+    ...(opts.touch ? { hasTouch: true, isMobile: true } : {}),
     acceptDownloads: true,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync', ...extraArgs],
+      '--disable-background-networking', '--disable-component-update', '--disable-sync', ...(opts.args ?? [])],
   });
   const page = context.pages()[0] ?? await context.newPage();
   const problems: string[] = [];
