@@ -36,9 +36,13 @@ function expectClean(g: MotionGraph, what: string): GraphDrawing {
   const d = layoutGraph(g);
   expect(drawingOverlaps(d), `${what}: overlaps`).toEqual([]);
   expectThesisRules(g, d, what);
-  // Every path label near its own curve (within a few label heights), not parked far away.
+  // Every path label near its own curve (its box within a few label heights of it), not
+  // parked far away. Measured to the box, so a long name is not held against its width; in
+  // the most crowded drawing (14_20 racemised, 24 states) the nearest free spot is 82 px out.
   for (const e of d.edges) {
-    const near = Math.min(...e.samples.map(([x, y]) => Math.hypot(x - e.lx, y - e.ly)));
+    const b = e.label;
+    const toBox = (x: number, y: number) => Math.hypot(Math.max(b.x - x, 0, x - (b.x + b.w)), Math.max(b.y - y, 0, y - (b.y + b.h)));
+    const near = Math.min(...e.samples.map(([x, y]) => toBox(x, y)));
     expect(near, `${what}: label ${e.edge.name} beside its path`).toBeLessThan(90);
   }
   return d;
