@@ -12,6 +12,8 @@ import { createAppStore, currentClip } from './app/store';
 import { SYNTH_MOTIONS } from './mocap/synth';
 import { mountCameraPanel } from './views/cameraPanel';
 import { compareClips } from './app/compare';
+import { DriveJob } from './app/drive';
+import { mountDrivePanel } from './views/drivePanel';
 import { mountComparePanel } from './views/comparePanel';
 import { bindClipViews, bindFigureOptions } from './views/clipViews';
 import { bindFileOpening } from './views/fileDrop';
@@ -68,6 +70,8 @@ bindFigureOptions(document, figure, $('#side-legend'), SIDE_COLOURS);
 mountGraphSection({ panel: $('#graph-panel'), host: $('#graph-host'), status: $('[data-testid="graph-status"]') }, store, triangle, graph);
 bindMeasures(store, document.body);
 mountComparePanel($('#compare-panel'), store, { compare: (a, b, signal) => compareClips(a, b, { signal }) });
+// Driving adds what it walked as a clip of its own, through the loader.
+const drivePanel = mountDrivePanel($('#drive-panel'), new DriveJob(store, (parsed, show) => loader.addClip(parsed, show), (s) => drivePanel.show(s)));
 bindFileOpening(window, { button: $('#open-button'), input: $<HTMLInputElement>('[data-testid="open-files"]'), overlay: $('#drop-overlay') }, {
   openFiles: (files) => void loader.openFiles(files),
   openVideo: (file) => void camera.openVideo(file),

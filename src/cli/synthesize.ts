@@ -12,8 +12,8 @@ import { writeFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { bodyState } from '../mocap/state';
 import {
-  buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, floorHeight, footSkate, maxTransitionJumpDeg, pathSteps,
-  recordSynthesis, sourceMaxJumpDeg, steeringReport, synthesisSource, writeAmc, writeBvh,
+  buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, floorHeight, footSkate, maxTransitionJumpDeg, pathSequence, pathSteps,
+  recordSynthesis, type PathEntry, sourceMaxJumpDeg, steeringReport, synthesisSource, writeAmc, writeBvh,
 } from '../synthesis/index';
 import { reportFailure } from './failure';
 import { loadAsfAmc, loadBvh } from './loadInput';
@@ -84,7 +84,7 @@ export function parseSynthesizeArgs(argv: string[]): SynthesizeArgs {
 
 /** The run's JSON report (the fields docs/synthesis.md §7 lists). */
 export interface SynthesizeReport {
-  paths: Array<{ edge: string | null; fromState: string; toState: string; frames: [number, number]; backward: boolean; mirrored: boolean }>;
+  paths: PathEntry[];
   reached: boolean;
   timeToTarget_s: number | null;
   finalDistance_m: number;
@@ -109,16 +109,11 @@ export async function runSynthesize(args: SynthesizeArgs): Promise<{ report: Syn
   const rec = recordSynthesis(c, { seconds: args.seconds });
   const out = rec.clip;
   const floor = floorHeight(clip);
-  const names = new Map(model.states.map((s) => [s.id, s.name]));
-  const fileFrame = (i: number) => clip.frameNumbers[i]!;
   if (args.amcOut) writeFileSync(args.amcOut, writeAmc(out, loaded.skeleton!));
   if (args.bvhOut) writeFileSync(args.bvhOut, writeBvh(out));
   const status = rec.status;
   const report: SynthesizeReport = {
-    paths: rec.played.map(({ path: p }) => ({
-      edge: p.edge, fromState: names.get(p.from) ?? p.from, toState: names.get(p.to) ?? p.to,
-      frames: [fileFrame(p.frames[0]!), fileFrame(p.frames[p.frames.length - 1]!)], backward: p.backward, mirrored: p.mirrored,
-    })),
+    paths: pathSequence(model, rec.played),
     reached: status.reached,
     timeToTarget_s: status.timeToTarget_s,
     finalDistance_m: status.distance_m ?? Math.hypot(args.target[0] - args.start[0], args.target[1] - args.start[1]),

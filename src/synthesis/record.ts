@@ -5,6 +5,7 @@
  */
 import type { Clip } from '../mocap/types';
 import type { PlayedPath, SynthesisController, SynthesisStatus } from './controller';
+import type { SynthesisModel } from './model';
 
 export interface SynthesisRecording {
   clip: Clip;
@@ -22,6 +23,18 @@ export interface RecordOptions {
 }
 
 export function recordSynthesis(c: SynthesisController, options: Partial<RecordOptions> = {}): SynthesisRecording {
+  const steps = recordingInChunks(c, options, Infinity);
+  for (;;) {
+    const r = steps.next();
+    if (r.done) return r.value;
+  }
+}
+
+/**
+ * The same recording, `chunk` frames at a time: yields the frames recorded so far after every
+ * chunk, so a page can let other work run between chunks; returns the recording at the end.
+ */
+export function* recordingInChunks(c: SynthesisController, options: Partial<RecordOptions> = {}, chunk = 240): Generator<number, SynthesisRecording> {
   const o: RecordOptions = { seconds: 30, stopWhenReached: true, ...options };
   const src = c.model.source.clip;
   const nj = src.joints.length;
@@ -44,6 +57,7 @@ export function recordSynthesis(c: SynthesisController, options: Partial<RecordO
     reached ||= c.status().reached;
     const path = c.model.paths[fr.path]!;
     if (o.stopWhenReached && reached && fr.pathFrame === path.frames.length - 1) break;
+    if (n % chunk === 0) yield n;
   }
   const clip: Clip = {
     ...src,
@@ -54,4 +68,25 @@ export function recordSynthesis(c: SynthesisController, options: Partial<RecordO
     frameNumbers: Int32Array.from({ length: n }, (_, k) => k + 1),
   };
   return { clip, played: [...c.played()], transitions, status: c.status() };
+}
+
+/** One played path as the CLI's report and the page's export list it (docs/synthesis.md §7): file frames, 1-based, inclusive. */
+export interface PathEntry {
+  edge: string | null;
+  fromState: string;
+  toState: string;
+  frames: [number, number];
+  backward: boolean;
+  mirrored: boolean;
+}
+
+/** The path sequence of a recording, states by name and frames as the recording's file frames. */
+export function pathSequence(model: SynthesisModel, played: readonly PlayedPath[]): PathEntry[] {
+  const clip = model.source.clip;
+  const names = new Map(model.states.map((s) => [s.id, s.name]));
+  const fileFrame = (i: number) => clip.frameNumbers[i]!;
+  return played.map(({ path: p }) => ({
+    edge: p.edge, fromState: names.get(p.from) ?? p.from, toState: names.get(p.to) ?? p.to,
+    frames: [fileFrame(p.frames[0]!), fileFrame(p.frames[p.frames.length - 1]!)], backward: p.backward, mirrored: p.mirrored,
+  }));
 }

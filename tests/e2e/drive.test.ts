@@ -1,0 +1,105 @@
+/**
+ * "Drive" in the page: the synthesiser's walk with turns, its motion graph found by the page,
+ * a target 3 m away typed into the form; the figure walks there on the graph and the walk is
+ * added as a clip. Ground truth: the command line (`npm run synthesize`'s own code, on the same
+ * synthesised files, with the same seed and settings) must end at the same place, with the same
+ * paths; and the target itself (within the reach of 0.5 m). Bad settings get a clear message
+ * and lose nothing.
+ */
+import { afterAll, beforeAll, expect, inject, it } from 'vitest';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { runSynthesize, type SynthesizeReport } from '../../src/cli/synthesize';
+import { synthesize } from '../../src/mocap/synth';
+import { closeSession, openDemoPage, shot, waitStatus, type Session } from './browser';
+
+const site = inject('site');
+let s: Session;
+const dir = mkdtempSync(join(tmpdir(), 'pp-drive-e2e-'));
+const TARGET: [number, number] = [3, 0];
+const SEED = 1;
+
+beforeAll(async () => {
+  s = await openDemoPage(site.isolated, { width: 1440, height: 900 });
+});
+
+afterAll(() => closeSession(s, dir));
+
+const panel = (page: Page) => page.$eval('[data-testid="drive-panel"]', (e) => ({ ...(e as HTMLElement).dataset }) as Record<string, string>);
+const driveStatus = async (page: Page) => (await page.textContent('[data-testid="synth-status"]')) ?? '';
+const clipNames = (page: Page) => page.$$eval('[data-testid="clip-list"] li, #clips-host li', (li) => li.map((e) => e.textContent ?? ''));
+
+async function fillForm(page: Page, v: Record<string, string>): Promise<void> {
+  for (const [k, val] of Object.entries(v)) await page.fill(`[data-testid="synth-target"] [data-testid="synth-${k}"]`, val);
+}
+
+/** The command line's run on the same synthesised files. */
+async function cliRun(target: [number, number]): Promise<SynthesizeReport> {
+  const synth = synthesize('walking-turns');
+  writeFileSync(join(dir, 'walking-turns.asf'), synth.asf);
+  writeFileSync(join(dir, 'walking-turns.amc'), synth.amc);
+  const { report } = await runSynthesize({
+    asf: join(dir, 'walking-turns.asf'), amc: join(dir, 'walking-turns.amc'), target, start: [0, 0], seconds: 30, seed: SEED, betaM: 0.5, maxTurnDeg: 15,
+  });
+  return report;
+}
+
+it('walks the figure to a target 3 m away typed into the form, as the command line does', async () => {
+  const { page } = s;
+  await page.click('[data-testid="demo-walking-turns"]');
+  await waitStatus(page, /^walking-turns — .* ready$/, 60_000);
+  await page.waitForFunction(() => /ready to walk walking-turns/.test(document.querySelector('[data-testid="synth-status"]')?.textContent ?? ''),
+    undefined, { timeout: 120_000, polling: 100 });
+  await fillForm(page, { x: String(TARGET[0]), z: String(TARGET[1]), beta: '0.5', seed: String(SEED), 'max-turn': '15' });
+  await page.click('[data-testid="synth-go"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.state === 'done',
+    undefined, { timeout: 120_000, polling: 100 });
+  const d = await panel(page);
+  const status = await driveStatus(page);
+  expect(status).toMatch(/^reached target in \d+\.\d s \(\d+ paths\)/);
+  expect(d.reached).toBe('true');
+  const root: [number, number] = [Number(d.rootX), Number(d.rootZ)];
+  expect(Math.hypot(root[0] - TARGET[0], root[1] - TARGET[1])).toBeLessThanOrEqual(0.5);
+  // The walk is a clip of its own, shown in the figure and the status line.
+  expect(d.clip).toBe('walking-turns → (3.0, 0.0)');
+  await waitStatus(page, /^walking-turns → \(3\.0, 0\.0\) — /, 60_000);
+
+  // Independently, in Node: the command line's code on the same clip, seed and settings.
+  const r = await cliRun(TARGET);
+  expect(r.reached).toBe(true);
+  expect(Math.hypot(root[0] - TARGET[0], root[1] - TARGET[1])).toBeCloseTo(r.finalDistance_m, 3);
+  expect(status.startsWith(`reached target in ${r.timeToTarget_s!.toFixed(1)} s (`)).toBe(true);
+  // The path sequence exported by the page is the command line's.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-paths-json"]')]);
+  const file = join(dir, download.suggestedFilename());
+  await download.saveAs(file);
+  expect(JSON.parse(readFileSync(file, 'utf8')).paths).toEqual(r.paths);
+  // AMC (with its ASF) and BVH are offered for the synthesised source.
+  for (const kind of ['amc', 'asf', 'bvh']) expect(await page.isEnabled(`[data-testid="synth-export-${kind}"]`)).toBe(true);
+  const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-bvh"]')]);
+  await bvh.saveAs(join(dir, 'drive.bvh'));
+  expect(readFileSync(join(dir, 'drive.bvh'), 'utf8')).toMatch(/^HIERARCHY/);
+  await shot(page, 'drive');
+});
+
+it('refuses a target that is not a number, with a clear message, and loses nothing', async () => {
+  const { page } = s;
+  const before = await panel(page);
+  const clips = await clipNames(page);
+  const shown = await page.textContent('[data-testid="status"]');
+  for (const [x, z, field] of [['three', '0', 'target x'], ['1', 'NaN', 'target z'], ['', '2', 'target x']] as const) {
+    await fillForm(page, { x, z });
+    await page.click('[data-testid="synth-go"]');
+    expect(await driveStatus(page)).toBe(`Drive: ${field} expects metres (a number within ±1000), got "${field === 'target x' ? x : z}"`);
+    const after = await panel(page);
+    expect(after.state).toBe('error');
+    expect([after.rootX, after.rootZ, after.reached, after.clip]).toEqual([before.rootX, before.rootZ, before.reached, before.clip]);
+    expect(await clipNames(page)).toEqual(clips);
+    expect(await page.textContent('[data-testid="status"]')).toBe(shown);
+    expect(await page.getAttribute(`[data-testid="synth-${field === 'target x' ? 'x' : 'z'}"]`, 'aria-invalid')).toBe('true');
+  }
+  // The last drive's exports are still there.
+  expect(await page.isEnabled('[data-testid="synth-export-paths-json"]')).toBe(true);
+});
