@@ -71,7 +71,7 @@ mountGraphSection({ panel: $('#graph-panel'), host: $('#graph-host'), status: $(
 bindMeasures(store, document.body);
 mountComparePanel($('#compare-panel'), store, { compare: (a, b, signal) => compareClips(a, b, { signal }) });
 // Driving adds what it walked as a clip of its own, through the loader.
-const drivePanel = mountDrivePanel($('#drive-panel'), new DriveJob(store, (parsed, show) => loader.addClip(parsed, show), (s) => drivePanel.show(s)));
+const drivePanel = mountDrivePanel($('#drive-panel'), new DriveJob(store, (parsed, show) => loader.addClip(parsed, show), (s) => drivePanel.show(s)), store, figure);
 bindFileOpening(window, { button: $('#open-button'), input: $<HTMLInputElement>('[data-testid="open-files"]'), overlay: $('#drop-overlay') }, {
   openFiles: (files) => void loader.openFiles(files),
   openVideo: (file) => void camera.openVideo(file),

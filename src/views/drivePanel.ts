@@ -2,11 +2,14 @@
  * "Drive": the figure walked on the shown clip's motion graph toward a target typed as x, z
  * (docs/synthesis.md §9), or at random. The status says how it went; the panel's data
  * attributes hold where the root ended (`data-root-x`, `data-root-z`, metres) and whether the
- * target was reached (`data-reached`). The walk itself is src/app/drive.ts's.
+ * target was reached (`data-reached`). While the walk is shown, the figure's floor marks its
+ * target (the walk's root trail is the figure's own). The walk itself is src/app/drive.ts's.
  */
 import type { DriveExportKind, DriveJob, DriveState } from '../app/drive';
 import { DEFAULT_DRIVE, readDriveSettings } from '../app/drive';
+import type { AppStore } from '../app/store';
 import { downloadBlob } from './download';
+import type { StickFigure } from './figure';
 
 const EXPORTS: { kind: DriveExportKind; label: string; title: string }[] = [
   { kind: 'amc', label: 'AMC', title: 'The synthesized motion as AMC (on the clip’s ASF skeleton)' },
@@ -20,7 +23,8 @@ export interface DrivePanel {
   show(s: DriveState): void;
 }
 
-export function mountDrivePanel(container: HTMLElement, job: DriveJob): DrivePanel {
+/** `figure`: where the target is marked while the walk toward it is shown. */
+export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: AppStore, figure: Pick<StickFigure, 'setMarker'>): DrivePanel {
   const d = DEFAULT_DRIVE;
   container.innerHTML = `
     <h2 class="panel-title" id="drive-title">Drive <span class="muted">(walk the figure on the motion graph)</span></h2>
@@ -43,6 +47,12 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob): DrivePan
   const stop = container.querySelector<HTMLButtonElement>('[data-testid="synth-stop"]')!;
   const exportButtons = [...container.querySelectorAll<HTMLButtonElement>('[data-drive-export]')];
 
+  const mark = () => {
+    const o = job.state.last;
+    figure.setMarker(o && !o.settings.random && store.state.currentId === o.clip.id ? o.settings.target : null);
+  };
+  store.subscribe((st, prev) => { if (st.currentId !== prev.currentId) mark(); });
+
   const show = (s: DriveState) => {
     status.textContent = s.text;
     container.dataset.state = s.phase;
@@ -57,6 +67,7 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob): DrivePan
       container.dataset.clip = o.clip.name;
     }
     for (const b of exportButtons) b.disabled = running || !job.canExport(b.dataset.driveExport as DriveExportKind);
+    mark();
   };
 
   form.addEventListener('submit', (e) => {

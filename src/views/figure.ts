@@ -11,7 +11,7 @@
 import {
   AmbientLight, BufferGeometry, Color, CylinderGeometry, DirectionalLight, Float32BufferAttribute, Fog,
   HemisphereLight, InstancedMesh, Line, LineBasicMaterial, LineSegments, Matrix4, Mesh, MeshBasicMaterial, MeshLambertMaterial,
-  PerspectiveCamera, Quaternion, Scene, SphereGeometry, Vector2, Vector3, WebGLRenderer,
+  PerspectiveCamera, Quaternion, RingGeometry, Scene, SphereGeometry, Vector2, Vector3, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { PageClip } from '../app/clipData';
@@ -30,6 +30,8 @@ export interface StickFigure {
   /** A second pose drawn as a ghost, or null. */
   setGhost(frame: number | null): void;
   setOptions(o: Partial<FigureOptions>): void;
+  /** A target marked on the floor (x, z; metres), or null; the container carries it as `data-marker`. */
+  setMarker(point: readonly [number, number] | null): void;
   /** Frames rendered so far (for measuring playback). */
   readonly renders: number;
   destroy(): void;
@@ -375,6 +377,11 @@ export function mountFigure(container: HTMLElement): StickFigure {
     requestRender();
   }
 
+  // The target of a drive: a ring on the floor, its outer edge at the reach (0.5 m).
+  const marker = new Mesh(new RingGeometry(0.4, 0.5, 48).rotateX(-Math.PI / 2), new MeshBasicMaterial({ color: '#f7768e', transparent: true, opacity: 0.9 }));
+  marker.visible = false;
+  scene.add(marker);
+
   const resize = new ResizeObserver(() => requestRender());
   resize.observe(root);
 
@@ -410,6 +417,13 @@ export function mountFigure(container: HTMLElement): StickFigure {
     setOptions(o) {
       Object.assign(opts, o);
       if (o.follow === true && clip) lastRoot = null;
+      requestRender();
+    },
+    setMarker(point) {
+      if (!point) { marker.visible = false; delete root.dataset.marker; requestRender(); return; }
+      marker.position.set(point[0], 0.006, point[1]);
+      marker.visible = true;
+      root.dataset.marker = `${point[0]},${point[1]}`;
       requestRender();
     },
     get renders() { return renders; },

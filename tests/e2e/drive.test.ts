@@ -81,6 +81,12 @@ it('walks the figure to a target 3 m away typed into the form, as the command li
   const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-bvh"]')]);
   await bvh.saveAs(join(dir, 'drive.bvh'));
   expect(readFileSync(join(dir, 'drive.bvh'), 'utf8')).toMatch(/^HIERARCHY/);
+  // The figure marks the target on its floor while the walk is shown.
+  expect(await page.getAttribute('[data-testid="figure"]', 'data-marker')).toBe(`${TARGET[0]},${TARGET[1]}`);
+  // The figure at the walk's last frame, standing by the marked target.
+  await page.click('button[data-act="last"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="figure"]')!.dataset.frame !== '0', undefined, { polling: 50 });
+  await page.locator('[data-testid="figure"]').scrollIntoViewIfNeeded();
   await shot(page, 'drive');
 });
 
