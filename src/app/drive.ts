@@ -85,6 +85,8 @@ export interface DriveOutcome {
   root: [number, number];
   reached: boolean;
   paths: PathEntry[];
+  /** P (n × n, row-major) where the figure would choose next at the end, and the row of the path it ended on. */
+  transitions: { n: number; P: Float64Array; row: number };
 }
 
 export interface DriveState {
@@ -200,6 +202,7 @@ export class DriveJob {
       this.sources.set(clip, source);
       const outcome: DriveOutcome = {
         source, settings: s, model, recording, clip, root, reached: recording.status.reached, paths: pathSequence(model, recording.played),
+        transitions: { ...c.transitionMatrix(), row: c.currentPath()?.path.index ?? -1 },
       };
       const text = s.random ? `random walk: ${c.time_s.toFixed(1)} s (${recording.played.length} paths)` : recording.status.text;
       this.set({ phase: 'done', text: cannot ? `${text}; ${cannot}` : text, steering: cannot, last: outcome });

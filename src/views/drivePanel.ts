@@ -10,6 +10,7 @@ import { DEFAULT_DRIVE, readDriveSettings } from '../app/drive';
 import type { AppStore } from '../app/store';
 import { downloadBlob } from './download';
 import type { StickFigure } from './figure';
+import { mountTransitionMap } from './transitionMap';
 
 const EXPORTS: { kind: DriveExportKind; label: string; title: string }[] = [
   { kind: 'amc', label: 'AMC', title: 'The synthesized motion as AMC (on the clip’s ASF skeleton)' },
@@ -39,12 +40,14 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: Ap
       <button type="button" data-testid="synth-stop" disabled>Stop</button>
     </form>
     <p class="drive-status" data-testid="synth-status" role="status" aria-live="polite"></p>
+    <div class="drive-p"></div>
     <p class="drive-exports">Download: ${EXPORTS.map((e) => `<button type="button" data-drive-export="${e.kind}" data-testid="synth-export-${e.kind}" title="${e.title}" disabled>${e.label}</button>`).join(' ')}</p>`;
   const form = container.querySelector<HTMLFormElement>('form')!;
   const field = (name: string) => form.elements.namedItem(name) as HTMLInputElement;
   const status = container.querySelector<HTMLParagraphElement>('[data-testid="synth-status"]')!;
   const go = container.querySelector<HTMLButtonElement>('[data-testid="synth-go"]')!;
   const stop = container.querySelector<HTMLButtonElement>('[data-testid="synth-stop"]')!;
+  const pMap = mountTransitionMap(container.querySelector<HTMLElement>('.drive-p')!);
   const exportButtons = [...container.querySelectorAll<HTMLButtonElement>('[data-drive-export]')];
 
   const mark = () => {
@@ -66,6 +69,7 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: Ap
       container.dataset.reached = String(o.reached);
       container.dataset.clip = o.clip.name;
     }
+    pMap.draw(o?.transitions ?? null);
     for (const b of exportButtons) b.disabled = running || !job.canExport(b.dataset.driveExport as DriveExportKind);
     mark();
   };

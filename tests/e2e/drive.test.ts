@@ -83,6 +83,12 @@ it('walks the figure to a target 3 m away typed into the form, as the command li
   expect(readFileSync(join(dir, 'drive.bvh'), 'utf8')).toMatch(/^HIERARCHY/);
   // The figure marks the target on its floor while the walk is shown.
   expect(await page.getAttribute('[data-testid="figure"]', 'data-marker')).toBe(`${TARGET[0]},${TARGET[1]}`);
+  // P drawn, with the row of the path played last marked.
+  const pMap = await page.$eval('[data-testid="synth-p"]', (c) => ({ n: Number((c as HTMLElement).dataset.n), row: Number((c as HTMLElement).dataset.row), hidden: (c as HTMLElement).hidden }));
+  expect(pMap.hidden).toBe(false);
+  expect(pMap.n).toBeGreaterThan(1);
+  expect(pMap.row).toBeGreaterThanOrEqual(0);
+  expect(pMap.row).toBeLessThan(pMap.n);
   // The figure at the walk's last frame, standing by the marked target.
   await page.click('button[data-act="last"]');
   await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="figure"]')!.dataset.frame !== '0', undefined, { polling: 50 });

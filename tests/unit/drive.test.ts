@@ -106,6 +106,17 @@ describe('driving the store’s clip', () => {
     } finally {
       rmSync(dir, { recursive: true, force: true });
     }
+    // P at the end: each row a distribution over the paths that start where that row's path ends;
+    // the marked row is the path played last.
+    const { n: np, P, row } = o.transitions;
+    expect(np).toBe(o.model.paths.length);
+    expect(row).toBe(o.recording.played.at(-1)!.path.index);
+    expect(P.subarray(row * np, row * np + np).some((p) => p > 0)).toBe(true);
+    for (let i = 0; i < np; i++) {
+      const nonzero = [...P.subarray(i * np, i * np + np)].flatMap((p, j) => (p > 0 ? [j] : []));
+      expect(nonzero.every((j) => o.model.next[i]!.includes(j))).toBe(true);
+      if (nonzero.length > 0) expect(P.subarray(i * np, i * np + np).reduce((a, b) => a + b, 0)).toBeCloseTo(1, 9);
+    }
     expect(added.map((p) => p.name)).toEqual(['walking-turns → (-1.8, -2.4)']);
     expect(store.state.currentId).toBe(o.clip.id);
     // Driving the walk's clip again drives its source.
