@@ -118,6 +118,8 @@ export class DriveJob {
     private readonly addClip: (parsed: ParsedClip, show: boolean) => PageClip,
     private readonly onChange: (s: DriveState) => void = () => {},
   ) {
+    const now = store.state.graph.result;
+    if (now) this.results.set(now.clip, now);
     store.subscribe((s, prev) => {
       const r = s.graph.result;
       if (r && r !== prev.graph.result) this.results.set(r.clip, r);

@@ -130,4 +130,23 @@ describe('driving the store’s clip', () => {
     expect(JSON.parse(job.exportFile('paths-json')!.text).paths).toEqual(o.paths);
     expect(job.exportFile('amc')!.text).toMatch(/:FULLY-SPECIFIED/);
   });
+
+  it('walks at random for the whole time, and a stopped walk adds nothing', async () => {
+    const store = createAppStore();
+    store.set({ clips: [source], ...showClipPatch(store.state, source.id), graph: { ...store.state.graph, phase: 'done', result } });
+    const added: string[] = [];
+    const job = new DriveJob(store, (p) => { added.push(p.name); return { ...p, id: `clip${added.length + 1}` }; });
+    const random = readDriveSettings({ ...fields, seed: '4' }, true);
+    const pending = job.run(random);
+    job.stop();
+    expect(await pending).toBeNull();
+    expect(job.state.text).toBe('Drive: stopped (nothing added)');
+    expect(added).toEqual([]);
+    const o = (await job.run(random))!;
+    expect(added).toEqual(['walking-turns → random walk (seed 4)']);
+    // No target: it walks the whole 30 s (to the frame), not stopping anywhere.
+    expect(o.recording.clip.nFrames).toBe(Math.floor(30 * source.fps) + 1);
+    expect(job.state.text).toBe(`random walk: 30.0 s (${o.recording.played.length} paths)`);
+    expect(Math.hypot(...o.root)).toBeGreaterThan(0.5);
+  });
 });
