@@ -10,6 +10,7 @@ import { parseAmc } from '../../src/mocap/amc';
 import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState } from '../../src/mocap/state';
+import type { Clip } from '../../src/mocap/types';
 import { buildSynthesisModel, footSkate, synthesisSource, writeAmc, writeBvh } from '../../src/synthesis';
 import { graphOfClip } from '../../src/cli/synthesisGraph';
 import { drive, material, sourceMeasures, targetOf, transitionJump, type Drive } from './synthesis-fixtures';
@@ -51,6 +52,17 @@ function checkClip(name: string, maxTurnDeg: number, skateKnown?: string): void 
   });
 }
 
+
+/** A written file read back plays the same: Ψ and the root track agree to 1e-6. */
+function expectSamePlay(played: Clip, back: Clip): void {
+  const a = bodyState(played);
+  const b = bodyState(back);
+  let worst = 0;
+  for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(a.psi[k]! - b.psi[k]!));
+  expect(worst).toBeLessThan(1e-6);
+  for (let k = 0; k < a.rootXZ.length; k++) expect(Math.abs(a.rootXZ[k]! - b.rootXZ[k]!)).toBeLessThan(1e-6);
+}
+
 describe('the synthesiser\'s walk with turns, the pure controller (no added turn)', () => {
   checkClip('walking-turns', 0);
 
@@ -60,12 +72,7 @@ describe('the synthesiser\'s walk with turns, the pure controller (no added turn
     const text = writeAmc(d.rec.clip, asf);
     const back = clipFromAmc(asf, parseAmc(text, asf, 'synthesized.amc'), 'back');
     expect(back.nFrames).toBe(d.rec.clip.nFrames);
-    const a = bodyState(d.rec.clip);
-    const b = bodyState(back);
-    let worst = 0;
-    for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(a.psi[k]! - b.psi[k]!));
-    expect(worst).toBeLessThan(1e-6);
-    for (let k = 0; k < a.rootXZ.length; k++) expect(Math.abs(a.rootXZ[k]! - b.rootXZ[k]!)).toBeLessThan(1e-6);
+    expectSamePlay(d.rec.clip, back);
   });
 
   it('writes BVH that parses back to the same Ψ and root track to 1e-6', () => {
@@ -73,13 +80,8 @@ describe('the synthesiser\'s walk with turns, the pure controller (no added turn
     const d = drive(model, [-2, 1], { seed: 2, maxTurnDeg: 0 }, 4);
     const back = parseBvh(writeBvh(d.rec.clip), 'synthesized.bvh').clip;
     expect(back.nFrames).toBe(d.rec.clip.nFrames);
-    const a = bodyState(d.rec.clip);
-    const b = bodyState(back);
-    expect(b.joints).toEqual(a.joints);
-    let worst = 0;
-    for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(a.psi[k]! - b.psi[k]!));
-    expect(worst).toBeLessThan(1e-6);
-    for (let k = 0; k < a.rootXZ.length; k++) expect(Math.abs(a.rootXZ[k]! - b.rootXZ[k]!)).toBeLessThan(1e-6);
+    expect(bodyState(back).joints).toEqual(bodyState(d.rec.clip).joints);
+    expectSamePlay(d.rec.clip, back);
   });
 });
 
@@ -96,12 +98,7 @@ describeData('a BVH recording (16_15, Daz release) drives and writes BVH that re
     const back = parseBvh(writeBvh(d.rec.clip), 'synthesized.bvh').clip;
     expect(back.nFrames).toBe(d.rec.clip.nFrames);
     expect(back.joints.map((j) => j.name)).toEqual(src.joints.map((j) => j.name));
-    const a = bodyState(d.rec.clip);
-    const b = bodyState(back);
-    let worst = 0;
-    for (let k = 0; k < a.psi.length; k++) worst = Math.max(worst, Math.abs(a.psi[k]! - b.psi[k]!));
-    expect(worst).toBeLessThan(1e-6);
-    for (let k = 0; k < a.rootXZ.length; k++) expect(Math.abs(a.rootXZ[k]! - b.rootXZ[k]!)).toBeLessThan(1e-6);
+    expectSamePlay(d.rec.clip, back);
   });
 });
 
