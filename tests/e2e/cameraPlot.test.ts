@@ -6,18 +6,16 @@
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import { dataPath, describeData } from '../dataDir';
-import { openBrowser, shot, waitStatus, type Session } from './browser';
+import { closeSession, openDemoPage, shot, type Session } from './browser';
 
 const site = inject('site');
 let s: Session;
 
 describeData('the camera\'s plots on a real video', () => {
   beforeAll(async () => {
-    s = await openBrowser({ width: 1440, height: 900 });
-    await s.page.goto(site.isolated);
-    await waitStatus(s.page, /Z\/Z\* ready$/);
+    s = await openDemoPage(site.isolated, { width: 1440, height: 900 });
   });
-  afterAll(async () => { await s?.close(); });
+  afterAll(() => closeSession(s));
 
   it('frames the whole recording on its own span, with a read-out about body images', { timeout: 240_000 }, async () => {
     await s.page.setInputFiles('[data-testid="video-file"]', { name: 'short_hamilton_clip.mp4', mimeType: 'video/mp4', buffer: readFileSync(dataPath('video', 'short_hamilton_clip.mp4')) });

@@ -7,7 +7,7 @@ import { afterAll, beforeAll, expect, inject, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import { decodeNpy } from '../../src/similarity/npy';
 import { dataPath, describeData } from '../dataDir';
-import { openBrowser, shot, waitPlotComplete, waitStatus, type Session } from './browser';
+import { closeSession, openDemoPage, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { figureProbe } from './figure';
 
 const site = inject('site');
@@ -15,11 +15,9 @@ let s: Session;
 
 describeData('details on real files', () => {
   beforeAll(async () => {
-    s = await openBrowser({ width: 1440, height: 900 });
-    await s.page.goto(site.isolated);
-    await waitStatus(s.page, /Z\/Z\* ready$/);
+    s = await openDemoPage(site.isolated, { width: 1440, height: 900 });
   });
-  afterAll(async () => { await s?.close(); });
+  afterAll(() => closeSession(s));
 
   it('says when the NPY export is subsampled, and exports every frame of the visible range', async () => {
     await s.page.setInputFiles('[data-testid="open-files"]', [dataPath('cmu', 'asf', '14.asf'), dataPath('cmu', 'amc', '14_20.amc')]);
