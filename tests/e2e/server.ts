@@ -85,16 +85,23 @@ export async function servePreview(dist: string, timeoutMs = 60_000): Promise<{ 
   });
   let out = '';
   const url = `http://127.0.0.1:${port}/`;
-  await new Promise<void>((ok, fail) => {
-    const timer = setTimeout(() => fail(new Error(`vite preview did not start in ${timeoutMs} ms:\n${out}`)), timeoutMs);
-    const read = (b: Buffer) => {
-      out += b.toString();
-      if (out.includes(`:${port}`)) { clearTimeout(timer); ok(); }
-    };
-    child.stdout.on('data', read);
-    child.stderr.on('data', read);
-    child.on('exit', (code) => { clearTimeout(timer); fail(new Error(`vite preview exited (${code}):\n${out}`)); });
-  });
+  child.stdout.on('data', (b: Buffer) => { out += b.toString(); });
+  child.stderr.on('data', (b: Buffer) => { out += b.toString(); });
+  let exited: number | null | undefined;
+  child.on('exit', (code) => { exited = code; });
+  // Ready is when it answers, not when its log says so: the log may be coloured (FORCE_COLOR in
+  // CI puts escape codes inside the URL it prints), and wording changes between vite versions.
+  const deadline = Date.now() + timeoutMs;
+  for (;;) {
+    if (exited !== undefined) throw new Error(`vite preview exited (${exited}):\n${out}`);
+    try {
+      const res = await fetch(url, { signal: AbortSignal.timeout(2000) });
+      await res.arrayBuffer();
+      if (res.ok) break;
+    } catch { /* not listening yet */ }
+    if (Date.now() > deadline) { child.kill('SIGTERM'); throw new Error(`vite preview did not answer in ${timeoutMs} ms:\n${out}`); }
+    await new Promise((ok) => setTimeout(ok, 100));
+  }
   return {
     url,
     close: () => new Promise<void>((ok) => {
