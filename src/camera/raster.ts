@@ -60,3 +60,47 @@ export function rasterWindow(view: WindowView, lut: ColourLut, out: Uint32Array)
     out[p] = lut.word(view.ringZ[k]!, view.ringZs[k]!);
   }
 }
+
+/** Bins of the histogram the automatic contrast reads its median from (Z in [0, 1]). */
+const MEDIAN_BINS = 1024;
+/**
+ * The automatic contrast never shows Z½ above this: a figure standing still has every Z near 1,
+ * and a median Z½ there would turn the mask's sensor noise into full contrast
+ * (docs/camera.md §4).
+ */
+export const AUTO_Z_HALF_MAX = 0.9;
+/** Below this median the plot already spans the brightness range; the contrast stays off. */
+export const AUTO_Z_HALF_MIN = 0.5;
+
+/**
+ * The live plot's automatic contrast (docs/camera.md §4): Z½ at the median Z of the window's
+ * computed pairs i < j, so about half the cells are brighter than half brightness and half
+ * darker; null (contrast off) before two frames, or when that median is below
+ * AUTO_Z_HALF_MIN; at most AUTO_Z_HALF_MAX. One pass over the window, no sort.
+ */
+export function autoContrastZHalf(view: WindowView): number | null {
+  const W = view.window;
+  if (view.end < 1) return null;
+  const first = Math.max(0, view.end - W + 1);
+  const counts = new Uint32Array(MEDIAN_BINS);
+  let total = 0;
+  for (let j = first + 1; j <= view.end; j++) {
+    const row = (j % W) * W;
+    for (let i = first; i < j; i++) {
+      const z = view.ringZ[row + (i % W)]!;
+      if (!(z >= 0)) continue;
+      counts[Math.min(MEDIAN_BINS - 1, Math.floor(z * MEDIAN_BINS))]! += 1;
+      total++;
+    }
+  }
+  if (total === 0) return null;
+  let seen = 0;
+  let bin = 0;
+  for (; bin < MEDIAN_BINS; bin++) {
+    seen += counts[bin]!;
+    if (2 * seen >= total) break;
+  }
+  const median = (bin + 0.5) / MEDIAN_BINS;
+  if (median < AUTO_Z_HALF_MIN) return null;
+  return Math.min(AUTO_Z_HALF_MAX, median);
+}

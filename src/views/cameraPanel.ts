@@ -17,7 +17,7 @@
 import { DEFAULT_MASK_PARAMS } from '../camera/image';
 import type { VisionEngine } from '../camera/messages';
 import { CameraPipeline, GRID, THUMB, type CameraState } from '../camera/pipeline';
-import { windowCellAt } from '../camera/raster';
+import { autoContrastZHalf, windowCellAt } from '../camera/raster';
 import { contrastLut } from '../similarity/colour';
 import { recordingNpy, recordingSource } from '../camera/recording';
 import type { MaskSession } from '../camera/session';
@@ -128,7 +128,9 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
             <output data-testid="window-value">150</output></label>
           <label title="Z shown at half brightness; off shows Z as it is">contrast
             <input type="range" min="0" max="95" step="1" value="0" data-testid="contrast">
-            <output data-testid="contrast-value">off</output></label>
+            <output data-testid="contrast-value">auto</output></label>
+          <label title="Z½ follows the window: its median Z shows at half brightness (at most 0.90, so a still figure's noise stays faint)">
+            <input type="checkbox" checked data-testid="contrast-auto"> auto</label>
         </div>
         <canvas data-testid="camera-live-plot" aria-label="Live Z/Z* plot of the rolling window" role="img"></canvas>
         <div class="cam-axis"><span data-testid="axis-start"></span><span>time →</span><span data-testid="axis-end"></span></div>
@@ -177,6 +179,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
   const windowOut = $<HTMLOutputElement>('window-value');
   const contrastInput = $<HTMLInputElement>('contrast');
   const contrastOut = $<HTMLOutputElement>('contrast-value');
+  const contrastAuto = $<HTMLInputElement>('contrast-auto');
   const live = $<HTMLCanvasElement>('camera-live-plot');
   const axisStart = $<HTMLSpanElement>('axis-start');
   const axisEnd = $<HTMLSpanElement>('axis-end');
@@ -314,6 +317,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
   function drawLive(): void {
     const s = session();
     if (!s) return;
+    if (contrastAuto.checked) showContrast(autoContrastZHalf(s.windowView()), true);
     const shown = liveTriangle.draw(s, lut);
     if (shown.end >= 0) {
       axisStart.textContent = `${s.frame(shown.first).time.toFixed(1)} s`;
@@ -427,10 +431,21 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
     liveTriangle.resize(s.window);
     drawLive();
   });
+  /** Sets the live plot's display table for Z½ (null: off) and shows it on the control. */
+  function showContrast(zHalf: number | null, auto: boolean): void {
+    lut = contrastLut(zHalf);
+    contrastInput.value = String(zHalf === null ? 0 : Math.round(zHalf * 100));
+    const shown = zHalf === null ? 'off' : `Z½ ${zHalf.toFixed(2)}`;
+    contrastOut.textContent = auto ? `auto (${shown})` : shown;
+  }
   contrastInput.addEventListener('input', () => {
     const v = Number(contrastInput.value);
-    lut = contrastLut(v === 0 ? null : v / 100);
-    contrastOut.textContent = v === 0 ? 'off' : `Z½ ${(v / 100).toFixed(2)}`;
+    contrastAuto.checked = false;
+    showContrast(v === 0 ? null : v / 100, false);
+    drawLive();
+  });
+  contrastAuto.addEventListener('change', () => {
+    if (!contrastAuto.checked) showContrast(Number(contrastInput.value) === 0 ? null : Number(contrastInput.value) / 100, false);
     drawLive();
   });
   bgBtn.addEventListener('click', () => { void cam.captureBackground(Number(countdownInput.value)); });

@@ -330,11 +330,21 @@ describe('camera panel with the fake webcam', () => {
       const kOne = frameIn(2);
       expect(kSym).toBeGreaterThan(0);
       expect(kOne).toBeGreaterThan(0);
+      // By default the contrast follows the window (its median Z at half brightness): the
+      // symmetric part still reads brighter in cyan than the one-arm part.
+      expect(await page.locator('[data-testid="contrast-value"]').textContent()).toMatch(/^auto \((off|Z½ 0\.\d\d)\)$/);
+      const symAuto = await axisColour(kSym);
+      const oneAuto = await axisColour(kOne);
+      expect(symAuto.g).toBeGreaterThan(oneAuto.g + 20);
+      // The thesis's picture, Z as it is: contrast off.
+      await page.locator('[data-testid="contrast-auto"]').uncheck();
+      await page.locator('[data-testid="contrast"]').fill('0');
+      expect(await page.locator('[data-testid="contrast-value"]').textContent()).toBe('off');
       const sym = await axisColour(kSym);
       await page.screenshot({ path: join(ARTIFACTS, 'camera-symmetric.png'), fullPage: true });
       const one = await axisColour(kOne);
       await page.screenshot({ path: join(ARTIFACTS, 'camera-one-arm.png'), fullPage: true });
-      console.log(`[camera e2e] identity axis: symmetric rgb(${sym.r.toFixed(0)}, ${sym.g.toFixed(0)}) Z*ii ${sym.zs}; one arm rgb(${one.r.toFixed(0)}, ${one.g.toFixed(0)}) Z*ii ${one.zs}`);
+      console.log(`[camera e2e] identity axis: symmetric rgb(${sym.r.toFixed(0)}, ${sym.g.toFixed(0)}) Z*ii ${sym.zs}; one arm rgb(${one.r.toFixed(0)}, ${one.g.toFixed(0)}) Z*ii ${one.zs}; under the automatic contrast symmetric rgb(${symAuto.r.toFixed(0)}, ${symAuto.g.toFixed(0)}), one arm rgb(${oneAuto.r.toFixed(0)}, ${oneAuto.g.toFixed(0)})`);
       expect(sym.n).toBeGreaterThan(20);
       // White: both channels bright.
       expect(sym.r).toBeGreaterThan(235);

@@ -3,7 +3,7 @@ import { backgroundImage, figureFrame, figureMask, performancePose, type Perform
 import { centredGrid, gridSpecFor } from '../../src/camera/grid';
 import { loadMasksKernelNode } from '../../src/node/masksKernelNode';
 import { maskOverlapTileReference } from '../../src/camera/overlap';
-import { rasterWindow, windowCellAt } from '../../src/camera/raster';
+import { AUTO_Z_HALF_MAX, AUTO_Z_HALF_MIN, autoContrastZHalf, rasterWindow, windowCellAt } from '../../src/camera/raster';
 import { contrastLut } from '../../src/similarity/colour';
 import { MaskSession } from '../../src/camera/session';
 import { decodeY4m, encodeY4m, y4mFrameBytes, y4mHeader } from '../../src/camera/y4m';
@@ -118,6 +118,77 @@ describe('live triangle raster', () => {
     expect(empty).toEqual({ r: 0, g: 0, b: 0, a: 255 });
   });
 });
+
+describe('the live plot\'s automatic contrast', () => {
+  const g = grids();
+  const all = new Uint8Array(N * 96 * 96);
+  g.forEach((grid, k) => all.set(grid, k * 96 * 96));
+  const refZ = new Float32Array(N * N), refZs = new Float32Array(N * N);
+  maskOverlapTileReference(all, 96, { i0: 0, i1: N, j0: 0, j1: N }, refZ, refZs);
+  const W = 60;
+
+  /** Red bytes of the window's cells i < j under a display table (the Z channel as drawn). */
+  function redBytes(view: ReturnType<MaskSession['windowView']>, zHalf: number | null): number[] {
+    const lut = contrastLut(zHalf);
+    const out: number[] = [];
+    for (let j = view.end - W + 2; j <= view.end; j++) for (let i = view.end - W + 1; i < j; i++) out.push(lut.byte(refZ[i * N + j]!));
+    return out;
+  }
+  const spread = (v: number[]) => {
+    const m = v.reduce((a, b) => a + b, 0) / v.length;
+    return Math.sqrt(v.reduce((a, b) => a + (b - m) ** 2, 0) / v.length);
+  };
+
+  it('puts Z½ at the median Z of the window\'s pairs, read from the plain definition', () => {
+    const s = sessionOf(g, W);
+    const z: number[] = [];
+    for (let j = N - W + 1; j < N; j++) for (let i = N - W; i < j; i++) z.push(refZ[i * N + j]!);
+    z.sort((a, b) => a - b);
+    const median = z[Math.floor((z.length - 1) / 2)]!;
+    expect(median).toBeGreaterThan(AUTO_Z_HALF_MIN); // body masks of one figure overlap: Z is high
+    expect(autoContrastZHalf(s.windowView())).toBeCloseTo(median, 2);
+  });
+
+  it('shows more of the plot\'s structure than Z as it is', () => {
+    const view = sessionOf(g, W).windowView();
+    const off = spread(redBytes(view, null));
+    const auto = spread(redBytes(view, autoContrastZHalf(view)));
+    // Z as it is spans a narrow band of bright reds (washed out); the median at half brightness
+    // spreads the same cells over at least twice the range.
+    expect(auto).toBeGreaterThan(2 * off);
+  });
+
+  it('keeps a still figure\'s sensor noise faint: Z½ at most its cap', () => {
+    // One pose held, each frame's mask with a few pixels flipped at its edge, as sensor noise does.
+    const pose = g[PERF.emptyFrames + 5]!;
+    let seed = 7;
+    const rand = () => ((seed = (seed * 1103515245 + 12345) >>> 0) / 2 ** 32);
+    const still: Uint8Array[] = [];
+    for (let k = 0; k < 40; k++) {
+      const m = pose.slice();
+      for (let p = 0; p < m.length; p++) {
+        const edge = (m[p - 1] ?? 0) !== (m[p + 1] ?? 0);
+        if (edge && rand() < 0.05) m[p] = m[p] ? 0 : 1;
+      }
+      still.push(m);
+    }
+    const view = sessionOf(still, 40).windowView();
+    const zHalf = autoContrastZHalf(view);
+    expect(zHalf).toBe(AUTO_Z_HALF_MAX);
+    // Every pair of the held pose stays bright: above 0.75 of full red.
+    const lut = contrastLut(zHalf);
+    for (let j = 1; j < 40; j++) for (let i = 0; i < j; i++) expect(lut.byte(s0(view, i, j))).toBeGreaterThan(0.75 * 255);
+  });
+
+  it('is off before two frames', () => {
+    expect(autoContrastZHalf(sessionOf(g.slice(PERF.emptyFrames, PERF.emptyFrames + 1), W).windowView())).toBeNull();
+  });
+});
+
+/** Z of frames (i, j) of a window that holds the whole (short) recording. */
+function s0(view: ReturnType<MaskSession['windowView']>, i: number, j: number): number {
+  return view.ringZ[(j % view.window) * view.window + (i % view.window)]!;
+}
 
 describe('y4m writer', () => {
   it('writes a stream Chromium reads: header, FRAME markers, 4:2:0 planes that round-trip', () => {
