@@ -254,12 +254,14 @@ function crossesStates(samples: [number, number][], nodes: DrawnNode[], ends: Se
 /**
  * The label of a path: beside its curve, near the middle first, on either side, a little
  * further out each round, at the first spot that meets no state and no label placed so far.
+ * Every round tries the whole curve but its last twelfth at each end (the states' circles):
+ * in a crowded drawing the free spot next to a short path is often near one of its ends.
  */
 function placeLabel(name: string, samples: [number, number][], nodes: DrawnNode[], labels: Rect[], preferSide: number): { lx: number; ly: number; box: Rect } {
   const probe = labelBox(name, EDGE_FONT, 0, 0);
   const fits = (b: Rect) => !labels.some((l) => rectsIntersect(l, b, LABEL_GAP)) && !nodes.some((n) => circleIntersectsRect(n.x, n.y, n.r, b, LABEL_GAP));
   const last = samples.length - 1;
-  const ts = [0.5, 0.4, 0.6, 0.3, 0.7, 0.22, 0.78, 0.15, 0.85];
+  const ts = [0.5, 0.4, 0.6, 0.3, 0.7, 0.22, 0.78, 0.15, 0.85, 0.08, 0.92];
   let fallback: { lx: number; ly: number; box: Rect } | null = null;
   for (let off = 4; off <= 400; off += off < 30 ? 5 : 12) {
     for (const t of ts) {

@@ -34,8 +34,50 @@ export function keyStateVisits(g: GraphInput): Visit[] {
   // The clip's first and last frames in or near a cycle are arbitrary phases of it.
   const inCycle = (t: number) => g.periodic.some((c) => t >= c.a - c.period && t <= c.b + c.period);
   visits = visits.filter((v) => !((v.kind === 'start' || v.kind === 'end') && inCycle(v.t)));
+  extra.push(...reflectedReturns(m, visits, g));
   visits = dedupe(visits.concat(extra.filter((v) => inStill[v.t]! < 0)), g.mergeFrames);
   return oneDwell(m, visits, DRIFT * g.clusterDist, g.clusterDist);
+}
+
+/**
+ * The states a reversal passes through on its way back (§6.1): within a turning point's reach
+ * the path retraces itself, Ψ(t − k) ≈ Ψ(t + k), so the state it left from on one side is
+ * reached again at the same distance on the other — or, through a pass, its mirror,
+ * Ψ(t − k) ≈ WΨ(t + k) (thesis 3.4.8). Where no key state is read there (the set ends, or the
+ * path moves on to another exercise after coming back, or the mirrored turn is too faint to
+ * read), the reflection is a return visit: the best match within 0.1 s of 2t − u, if it is the
+ * state (within the cluster tolerance) or looks like its mirror (§6.3's rule).
+ */
+function reflectedReturns(m: Matrices, visits: Visit[], g: GraphInput): Visit[] {
+  const { D, Dstar, n } = m;
+  const out: Visit[] = [];
+  const w = g.mergeFrames;
+  for (const p of g.turning) {
+    const k = visits.findIndex((v) => v.kind === 'turn' && v.t === p.t);
+    if (k < 0) continue;
+    for (const dir of [1, -1]) {
+      // The visit the path comes from on one side (u), the next one on the other side (next).
+      const u = visits[k - dir];
+      const next = visits[k + dir];
+      if (!u || (u.kind !== 'turn' && u.kind !== 'still') || u.pass) continue;
+      const from = dir > 0 ? u.b : u.a;
+      const gap = Math.abs(p.t - from);
+      if (gap <= w || gap > p.reach) continue;
+      const r = 2 * p.t - from;
+      if (next && (dir > 0 ? next.a <= r + w : next.b >= r - w)) continue;
+      const M = p.mirrored ? Dstar : D;
+      let best = -1;
+      let bestV = Infinity;
+      for (let j = Math.max(0, r - w); j <= Math.min(n - 1, r + w); j++) {
+        const v = M[u.t * n + j]!;
+        if (v < bestV) { bestV = v; best = j; }
+      }
+      if (best < 0) continue;
+      const ok = p.mirrored ? mirrorLike(bestV, D[u.t * n + best]!, g.proximity) : bestV <= g.clusterDist;
+      if (ok) out.push({ t: best, a: best, b: best, kind: 'return', node: -1 });
+    }
+  }
+  return out;
 }
 
 /** Keeps one visit per neighbourhood of `gap` frames, the highest-ranked one. */
