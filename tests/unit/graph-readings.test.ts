@@ -41,8 +41,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_30 Jog 1933': 'the jog\'s passes drift apart into two symmetric states',
   '14_14 ArmCircle 2281': 'the circles change size and tempo (0.75–1.1 s) and turn round half-way: the chain of the cycle\'s returns breaks after one or two',
 };
-/** Alone the first and last squat of 13_30 are cut by the segment's ends; in its trial the graph has the shape. */
-const SHAPE_IN_TRIAL_ONLY_OK = new Set(['13_30 Squat 1417']);
 
 interface Judged { alone: SegmentResult; inTrial: SegmentResult }
 const judged = new Map<string, Judged>();
@@ -90,7 +88,7 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
     shapeTest(`${name}: the graph has the thesis's shape for ${seg.reading}`, () => {
       const { alone, inTrial } = judge(seg);
       expect(inTrial.shapeFailures).toEqual([]);
-      if (!SHAPE_IN_TRIAL_ONLY_OK.has(k)) expect(alone.shapeFailures).toEqual([]);
+      expect(alone.shapeFailures).toEqual([]);
     });
   }
 

@@ -86,16 +86,20 @@ function foldExcursions(visits: Visit[], clusters: number[][]): void {
     const ks = clusters[c]!;
     if (ks.length === 0 || ks.some((k) => visits[k]!.kind !== 'turn')) continue;
     let home = -1;
+    // Seen leaving the state and coming back to it at least once: at the clip's ends one
+    // neighbour may be missing, but a turn seen only there may as well be a state the path
+    // turns between (a squat's crouch between standing dwells, the segment cut at each end).
+    let outAndBack = false;
     const spur = ks.every((k) => {
       const p = seq.findIndex((x) => x.k === k);
-      // At the clip's ends one neighbour may be missing.
       const before = seq[p - 1]?.v.node ?? seq[p + 1]?.v.node;
       const after = seq[p + 1]?.v.node ?? before;
       if (before === undefined || before !== after || !dwells[before]) return false;
       if (home >= 0 && home !== before) return false;
       home = before;
+      if (seq[p - 1] && seq[p + 1]) outAndBack = true;
       return true;
     });
-    if (spur) clusters[c] = [];
+    if (spur && outAndBack) clusters[c] = [];
   }
 }
