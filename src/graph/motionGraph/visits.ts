@@ -53,17 +53,20 @@ function reflectedReturns(m: Matrices, visits: Visit[], g: GraphInput): Visit[] 
   const out: Visit[] = [];
   const w = g.mergeFrames;
   for (const p of g.turning) {
-    const k = visits.findIndex((v) => v.kind === 'turn' && v.t === p.t);
+    // The turn's visit: its own, or the dwell it turns into (a twist held at its end).
+    const k = visits.findIndex((v) => (v.kind === 'turn' && v.t === p.t) || (v.kind === 'still' && p.t >= v.a - w && p.t <= v.b + w));
     if (k < 0) continue;
+    const at = visits[k]!;
     for (const dir of [1, -1]) {
       // The visit the path comes from on one side (u), the next one on the other side (next).
       const u = visits[k - dir];
       const next = visits[k + dir];
-      if (!u || (u.kind !== 'turn' && u.kind !== 'still') || u.pass) continue;
+      if (!u || (u.kind !== 'turn' && u.kind !== 'still')) continue;
       const from = dir > 0 ? u.b : u.a;
       const gap = Math.abs(p.t - from);
       if (gap <= w || gap > p.reach) continue;
       const r = 2 * p.t - from;
+      if (dir > 0 ? r <= at.b + w : r >= at.a - w) continue;
       if (next && (dir > 0 ? next.a <= r + w : next.b >= r - w)) continue;
       const M = p.mirrored ? Dstar : D;
       let best = -1;
