@@ -56,11 +56,20 @@ export interface FamilyInput {
   sameState: number;
 }
 
-/** Smallest lag of the parallel ridges of the given colours covering each frame (∞ if none). */
-function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['colour']>): Float64Array {
+/**
+ * Smallest lag of the parallel ridges of the given colours covering each frame (∞ if none);
+ * a ridge whose loop is mostly `crosshatch` frames (recurring reversals) covers none.
+ */
+function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['colour']>, crosshatch: Uint8Array): Float64Array {
   const lag = new Float64Array(n).fill(Infinity);
+  // Prefix sums of the crosshatch frames, to count them inside a loop.
+  const cum = new Int32Array(n + 1);
+  for (let i = 0; i < n; i++) cum[i + 1] = cum[i]! + crosshatch[i]!;
   for (const r of ridges) {
     if (r.kind !== 'parallel' || !colours.has(r.colour)) continue;
+    const loopA = Math.max(0, r.i0);
+    const loopB = Math.min(n, r.j0);
+    if (loopB > loopA && cum[loopB]! - cum[loopA]! > LOOP_CROSSHATCH * (loopB - loopA)) continue;
     // The two copies and the stretch between them: the path from the first copy's start to
     // the second copy's end goes round once.
     const a = Math.max(0, r.i0);
@@ -69,6 +78,16 @@ function parallelCover(n: number, ridges: Ridge[], colours: ReadonlySet<Ridge['c
   }
   return lag;
 }
+
+/**
+ * A motion cycle is a loop traversed again (thesis 3.4.3: the path ends where it started, and
+ * the cycle is repeated). A parallel line whose loop — the frames from its first copy's start to
+ * its second copy's — is mostly another motif's crosshatch (recurring reversals) is a path met
+ * again after a sequence of other movements (an exercise routine coming back to its first
+ * pose, 14_20's jumping-jack poses 33–37 s later), a path repetition, not a repeated cycle:
+ * its frames are not a cycle's. Half: the loop is mostly the other motif.
+ */
+const LOOP_CROSSHATCH = 0.5;
 
 /**
  * What a run was read from, as a distance: the mean error of its turning points (palindromes:
@@ -172,24 +191,30 @@ function runs(code: Uint8Array, gap: number): { code: number; a: number; b: numb
  */
 export function familyMotifs(f: FamilyInput): Span[] {
   const { n } = f.m;
-  const red = parallelCover(n, f.ridges, new Set(['red', 'white']));
-  const cyan = parallelCover(n, f.ridges, new Set(['cyan']));
   const ordinary = f.turning.filter((p) => !p.mirrored);
   const mirrored = f.turning.filter((p) => p.mirrored);
   const rev = reversalCount(n, ordinary);
   const mrev = reversalCount(n, mirrored);
   const deep = reversalCount(n, mirrored.filter((p) => p.deep));
+  // Frames of recurring reversals (or of a deep pass): the crosshatch itself. A shallow pass
+  // alone is no reversal: a walker passes as near symmetric (its hips swing as sines, nearly
+  // time-symmetric); it is one between turns at A and A*.
+  const recurring = new Uint8Array(n);
+  for (let i = 0; i < n; i++) if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) recurring[i] = 1;
+  // Which frames are a cycle's: lines whose loops are not mostly crosshatch.
+  const cycleRed = parallelCover(n, f.ridges, new Set(['red', 'white']), recurring);
+  const cycleCyan = parallelCover(n, f.ridges, new Set(['cyan']), recurring);
+  // Every line's lag, for the period of any run (a palindrome repeats too).
+  const none = new Uint8Array(n);
+  const red = parallelCover(n, f.ridges, new Set(['red', 'white']), none);
+  const cyan = parallelCover(n, f.ridges, new Set(['cyan']), none);
   // 1. Per frame: reversals (a deep pass, or recurring ones), else a repeated path, else a
   // single reversal.
   const code = new Uint8Array(n);
-  // Frames of recurring reversals (or of a deep pass): the crosshatch itself.
-  const recurring = new Uint8Array(n);
   for (let i = 0; i < n; i++) {
     let c = Fam.None;
-    // A shallow pass alone is no reversal: a walker passes as near symmetric (its hips swing
-    // as sines, nearly time-symmetric); it is one between turns at A and A*.
-    if (deep[i]! >= 1 || (rev[i]! >= 1 && rev[i]! + mrev[i]! >= 2)) { c = Fam.Palindrome; recurring[i] = 1; }
-    else if (Number.isFinite(red[i]!) || Number.isFinite(cyan[i]!)) c = Fam.Cycle;
+    if (recurring[i]) c = Fam.Palindrome;
+    else if (Number.isFinite(cycleRed[i]!) || Number.isFinite(cycleCyan[i]!)) c = Fam.Cycle;
     else if (rev[i]! >= 1) c = Fam.Palindrome;
     code[i] = c;
   }

@@ -92,8 +92,8 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
     });
   }
 
-  // The figure `npm run readings` ends with; measured 86.0 % when this was written.
-  it('frame-weighted agreement over all segments, alone and in their trials, stays at 85 % or more', () => {
+  // The figure `npm run readings` ends with; measured 86.8 % when this was written.
+  it('frame-weighted agreement over all segments, alone and in their trials, stays at 86 % or more', () => {
     let agree = 0;
     let total = 0;
     for (const seg of fixture.segments) {
@@ -101,6 +101,6 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
       agree += alone.agreement * alone.frames + inTrial.agreement * inTrial.frames;
       total += alone.frames + inTrial.frames;
     }
-    expect(agree / total).toBeGreaterThanOrEqual(0.85);
+    expect(agree / total).toBeGreaterThanOrEqual(0.86);
   });
 });
