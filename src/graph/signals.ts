@@ -124,6 +124,13 @@ const NO_RETRACE: Retrace = { count: 0, last: 0, error: 0, deep: false };
  * or a symmetric path's — and not counted; a counted step must be clearly cyan (the mirror at
  * least twice as close as the pair itself). Conversely an ordinary step where the mirror
  * explains the pair twice better is the anti-phase relation crossing the anti-diagonal.
+ *
+ * A mirrored walk follows the tempo (docs/motion-graphs.md §4.10): the second half of an
+ * anti-palindrome is the first mirrored and reversed in time, but a real subject does not keep
+ * the tempo from one side to the other (lowering one knee faster than raising the other), so
+ * its cyan line leaves the axis at a slope between ½ and 2 (the slopes a ridge may have, §3).
+ * Each step goes one row out on each side, or two on one side when that pair is the closer
+ * mirror; the reach is the farther side's.
  */
 function retraceFrom(
   m: Matrices, M: Float32Array, red: Float32Array | null, floor: number, t: number, kmax: number, half: number,
@@ -142,10 +149,21 @@ function retraceFrom(
   let seenMin = Infinity;
   let minToPeak = Infinity;
   let farthest = 0;
+  // The pair (lo, hi) walks out from t one row a side; a mirrored walk may go two on one side.
+  const tempo = red !== null;
+  let lo = t + half;
+  let hi = t;
   for (let k = 1; k <= kmax; k++) {
-    const lo = t - k + half;
-    const hi = t + k;
-    if (lo < 0 || hi >= n) break;
+    let nlo = lo - 1;
+    let nhi = hi + 1;
+    if (nlo < 0 || nhi >= n) break;
+    if (tempo) {
+      let bv = M[nlo * n + nhi]!;
+      if (nlo - 1 >= 0 && M[(nlo - 1) * n + nhi]! < bv) { bv = M[(nlo - 1) * n + nhi]!; nlo = lo - 2; }
+      if (hi + 2 < n && M[(lo - 1) * n + hi + 2]! < bv) { nlo = lo - 1; nhi = hi + 2; }
+    }
+    lo = nlo;
+    hi = nhi;
     const raw = M[lo * n + hi]!;
     const a = raw - floor;
     if (a > o.tau) break;
@@ -166,7 +184,7 @@ function retraceFrom(
     }
     misses = 0;
     count++;
-    last = k;
+    last = Math.max(t - lo, hi - t);
     sum += raw;
     if (left > farthest) farthest = left;
     if (red && red[lo * n + hi]! >= PASS_DEPTH * floor) deep = true;
