@@ -29,9 +29,8 @@ const LABEL_NOT_YET: Record<string, string> = {
 
 /** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
 const SHAPE_NOT_YET: Record<string, string> = {
-  '13_30 JumpJack 1': 'two jacks in 1.8 s: the edge between the turns is run once',
-  '13_30 Twist 217': 'one and a half twists: the path to A is run once, its mirror once',
-  '13_30 KneeRaise 805': 'the knee tops drift more than the states\' tolerance between raises',
+  '13_30 Twist 217': 'one and a half twists: x̄b* is run both ways, but bx̄ is not found to be its mirror (both hug the axis: D* 12.9° against D 12.3°)',
+  '13_30 KneeRaise 805': 'the standing poses between raises differ by 15–18° (two symmetric states), and only one knee top is retraced closely enough to read as a turn: no path is run both ways',
   '13_31 Twist 1': LABEL_NOT_YET['13_31 Twist 1']!,
   '13_31 KneeRaise 397': 'left, right, right, left: the raises on one side are not mirrored by the next',
   '13_31 ToeTouch1 985': LABEL_NOT_YET['13_31 ToeTouch1 985']!,
@@ -39,11 +38,9 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
   '13_31 ArmCircle 2053': 'the circles change size: their returns spread over more than the tolerance',
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
-  '13_30 Jog 1933': 'the jog\'s passes drift apart into two symmetric states',
+  '13_30 Jog 1933': 'no turns are read over the first 1.5 s (the knee tops come back only where the anti-diagonal crosses the parallel line), and the passes drift apart into two symmetric states',
   '14_14 ArmCircle 2281': 'the circles change size and tempo (0.75–1.1 s) and turn round half-way: the chain of the cycle\'s returns breaks after one or two',
 };
-/** Alone the first and last squat of 13_30 are cut by the segment's ends; in its trial the graph has the shape. */
-const SHAPE_IN_TRIAL_ONLY_OK = new Set(['13_30 Squat 1417']);
 
 interface Judged { alone: SegmentResult; inTrial: SegmentResult }
 const judged = new Map<string, Judged>();
@@ -91,12 +88,12 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
     shapeTest(`${name}: the graph has the thesis's shape for ${seg.reading}`, () => {
       const { alone, inTrial } = judge(seg);
       expect(inTrial.shapeFailures).toEqual([]);
-      if (!SHAPE_IN_TRIAL_ONLY_OK.has(k)) expect(alone.shapeFailures).toEqual([]);
+      expect(alone.shapeFailures).toEqual([]);
     });
   }
 
-  // The figure `npm run readings` ends with; measured 86.0 % when this was written.
-  it('frame-weighted agreement over all segments, alone and in their trials, stays at 85 % or more', () => {
+  // The figure `npm run readings` ends with; measured 87.7 % when this was written.
+  it('frame-weighted agreement over all segments, alone and in their trials, stays at 86 % or more', () => {
     let agree = 0;
     let total = 0;
     for (const seg of fixture.segments) {
@@ -104,6 +101,6 @@ describeData('the thesis\'s readings of the annotated real segments', () => {
       agree += alone.agreement * alone.frames + inTrial.agreement * inTrial.frames;
       total += alone.frames + inTrial.frames;
     }
-    expect(agree / total).toBeGreaterThanOrEqual(0.85);
+    expect(agree / total).toBeGreaterThanOrEqual(0.86);
   });
 });
