@@ -105,7 +105,7 @@ export async function runAnalyze(args: AnalyzeArgs, log: Log = () => {}): Promis
     if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
     return { report };
   } finally {
-    engine.dispose();
+    await engine.dispose();
   }
 }
 
@@ -134,7 +134,7 @@ export async function runCompareFiles(args: AnalyzeArgs, log: Log = () => {}): P
     if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 1) + '\n');
     return { report };
   } finally {
-    engine.dispose();
+    await engine.dispose();
   }
 }
 

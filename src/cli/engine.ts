@@ -7,8 +7,8 @@
  * is reused from call to call (and from trial to trial) costs no fresh page faults, which on
  * some machines cost more than the arithmetic (docs/similarity-kernel.md §3).
  */
-import type { SimilarityKernel } from '../similarity/kernel';
-import { createSimilarityPoolNode, loadSimilarityKernelNodeSync, prefaultMemory } from '../node/kernelNode';
+import { instantiateFromModule, type SimilarityKernel } from '../similarity/kernel';
+import { createSimilarityPoolNode, loadSimilarityKernelNodeSync, prefaultMemory, similarityModuleNode } from '../node/kernelNode';
 import { sharedSimilarityMemory, type SimilarityPool } from '../similarity/pool';
 import type { TileRequest } from '../similarity/tile';
 
@@ -42,7 +42,11 @@ export interface DistanceEngine {
    * the caller does meanwhile (the pool; one thread has nothing to overlap it with).
    */
   reserve(bytes: number): Promise<void>;
-  dispose(): void;
+  /**
+   * Stops its threads; resolves once they are stopped (a pool still starting is stopped when
+   * it is up, so that the process does not end in the middle of its start).
+   */
+  dispose(): Promise<void>;
 }
 
 /** Bytes of kernel memory for a result of `cells` D and D* cells over a state (and scratch). */
@@ -82,42 +86,51 @@ export function createKernelEngine(kernel: SimilarityKernel = loadSimilarityKern
     square: async (step) => run({ i0: 0, i1: frames, j0: 0, j1: frames, step }, true),
     rect: async (req) => run(req, false),
     reserve: async () => {},
-    dispose() {},
+    dispose: async () => {},
   };
 }
 
 /**
  * A pool of `workers` worker_threads sharing one memory. Returned at once: the workers load
- * while the caller parses, and calls wait for them. If they cannot start, one kernel on this
- * thread takes over (`onFallback` says why).
+ * while the caller parses. A call made before they are all up does not wait for them: it runs
+ * on this thread, with a kernel on the same (mapped) memory, which is quicker than waiting for
+ * threads still starting (docs/similarity-kernel.md §3). If they cannot start, that kernel
+ * takes over for good (`onFallback` says why).
  */
 export function createPoolEngine(workers: number, onFallback: (why: string) => void = () => {}): DistanceEngine {
   const memory = sharedSimilarityMemory();
-  const starting = createSimilarityPoolNode({ workers, shared: true, memory });
-  let fallback: DistanceEngine | null = null;
+  let pool: SimilarityPool | null = null;
+  const starting = createSimilarityPoolNode({ workers, shared: true, memory }).then(
+    (p) => { pool = p; },
+    (e: unknown) => onFallback(e instanceof Error ? e.message : String(e)),
+  );
+  let local: DistanceEngine | null = null;
   let state: EngineState | null = null;
-  let stateSent: EngineState | null = null;
+  let poolState: EngineState | null = null;
+  let localState: EngineState | null = null;
   let mapped: Promise<void> = Promise.resolve();
+  let ranHere = false;
+  let ranOnPool = false;
   const ready = async (): Promise<SimilarityPool | DistanceEngine> => {
     // Pages being mapped are not written meanwhile: requests wait for the mapping.
     await mapped;
-    let pool: SimilarityPool;
-    try {
-      pool = await starting;
-    } catch (e) {
-      if (!fallback) {
-        onFallback(e instanceof Error ? e.message : String(e));
-        fallback = createKernelEngine();
-      }
-      if (state && stateSent !== state) { fallback.setState(state); stateSent = state; }
-      return fallback;
+    if (pool) {
+      if (state && poolState !== state) { pool.setState(state); poolState = state; }
+      ranOnPool = true;
+      return pool;
     }
-    if (state && stateSent !== state) { pool.setState(state); stateSent = state; }
-    return pool;
+    ranHere = true;
+    // The pool and this kernel take turns on one memory: each call is awaited before the next.
+    local ??= createKernelEngine(instantiateFromModule(similarityModuleNode(true), memory));
+    if (state && localState !== state) { local.setState(state); localState = state; }
+    return local;
   };
   const isPool = (x: SimilarityPool | DistanceEngine): x is SimilarityPool => 'compute' in x;
   return {
-    name: `wasm-simd, ${workers} workers`,
+    get name() {
+      if (!ranHere) return `wasm-simd, ${workers} workers`;
+      return ranOnPool ? `wasm-simd, ${workers} workers (this thread until they started)` : 'wasm-simd, this thread (the workers were still starting)';
+    },
     setState(s) { state = s; },
     async square(step) {
       const p = await ready();
@@ -132,9 +145,9 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
       mapped = prefaultMemory(memory, bytes);
       return mapped;
     },
-    dispose() {
-      void starting.then((p) => p.dispose(), () => {});
-      fallback?.dispose();
+    async dispose() {
+      await starting;
+      (pool as SimilarityPool | null)?.dispose();
     },
   };
 }

@@ -66,13 +66,14 @@ export function distanceMatrices(
  * workers (for the bench and tests). `shared` defaults to true: Node always has
  * SharedArrayBuffer.
  */
-export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number; memory?: WebAssembly.Memory } = {}): Promise<SimilarityPool> {
+export async function createSimilarityPoolNode(opts: { workers?: number; shared?: boolean; sharedWindowBytes?: number; memory?: WebAssembly.Memory; bandCells?: number } = {}): Promise<SimilarityPool> {
   const workers = opts.workers ?? Math.max(1, availableParallelism());
   await prepareModuleWorker(import.meta.url);
   return SimilarityPool.create({
     workers,
     shared: opts.shared ?? true,
     sharedWindowBytes: opts.sharedWindowBytes,
+    bandCells: opts.bandCells,
     memory: opts.memory,
     createWorker: () => nodeWorker(),
   });

@@ -4,7 +4,9 @@
  * and a way to get the compiled .wasm.
  *
  * A part is computed in chunks of rows; between chunks the host yields to the event loop so a
- * 'cancel' (or a newer request queued behind) is seen within one chunk (~2 ms).
+ * 'cancel' (or a newer request queued behind) is seen within one chunk (~2 ms). With a shared
+ * memory the chunks are claimed from a counter that all workers of a pass share
+ * (docs/similarity-kernel.md §5).
  */
 import { chunkRowsFor, instantiateFromModule, type PreparedTile, type SimilarityKernel } from './kernel';
 import type { HostPort } from '../lib/workerClient';
@@ -79,9 +81,17 @@ export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: Modu
     const D = k.shared ? null : band();
     const Dstar = k.shared ? null : band();
     const chunk = chunkRowsFor(cols);
+    // Shared memory: the part is rows [r0, r1) of the pass and out.d its first row; with a
+    // claim counter the workers of the pass take bands of rows from it in turn.
+    const claims = msg.out?.claim !== undefined ? new Int32Array(k.memory.buffer, msg.out.claim, 1) : null;
+    const rowsPerTake = claims ? Math.max(1, msg.out!.claimRows ?? chunk) : chunk;
+    let next = r0;
+    const take = (): number => (claims ? r0 + Atomics.add(claims, 0, rowsPerTake) : next);
+    let done = 0;
     let lastReport = performance.now();
-    for (let r = r0; r < r1; r += chunk) {
-      const e = Math.min(r1, r + chunk);
+    for (let r = take(); r < r1; r = take()) {
+      const e = Math.min(r1, r + rowsPerTake);
+      next = e;
       if (msg.out) {
         k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
         if (msg.mirror) {
@@ -90,19 +100,20 @@ export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: Modu
           k.mirrorRows(msg.out.s - r0 * cols * 4, cols, r, e);
         }
       } else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
+      done += e - r;
       if (e < r1) {
         await yieldToEvents();
         if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }
         const now = performance.now();
         if (now - lastReport >= PROGRESS_MS) {
           lastReport = now;
-          port.post({ type: 'progress', id, rows: e - r0 });
+          port.post({ type: 'progress', id, rows: done });
         }
       }
     }
     cancelled.delete(id);
-    if (D && Dstar) port.post({ type: 'result', id, r0, r1, D, Dstar }, [D.buffer, Dstar.buffer]);
-    else port.post({ type: 'result', id, r0, r1 });
+    if (D && Dstar) port.post({ type: 'result', id, r0, r1, rows: done, D, Dstar }, [D.buffer, Dstar.buffer]);
+    else port.post({ type: 'result', id, r0, r1, rows: done });
   };
 
   port.listen((msg) => {

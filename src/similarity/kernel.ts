@@ -177,6 +177,7 @@ export class SimilarityKernel {
     this.plan = plan;
     this.psiPtr = psiPtr;
     this.frames = nFrames;
+    this.scratchPtr = 0; // the caller (a pool) lays out the rest
   }
 
   /**
@@ -328,8 +329,9 @@ export class SimilarityKernel {
    * latency-sensitive calls do not run on the baseline compiler.
    */
   warmUp(rounds = 30): void {
-    // With a shared memory the pool owns the layout; its workers warm up on their first chunks.
-    if (!this.plan || this.frames === 0 || this.shared) return;
+    // With a shared memory laid out by a pool (attachState) there is no scratch of its own:
+    // the pool's workers warm up on their first chunks.
+    if (!this.plan || this.frames === 0 || this.scratchPtr === 0) return;
     const n = Math.min(this.frames, 64);
     const p = this.prepare({ i0: 0, i1: n, j0: 0, j1: n });
     const out = align64(p.end);

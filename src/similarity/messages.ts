@@ -14,6 +14,13 @@ export interface SharedOut {
   s: number;
   /** kernelScratchBytes(cols, nJoints) bytes that only this worker uses during the part. */
   scratch: number;
+  /**
+   * Byte offset of an Int32 that all workers of the part's pass count rows on: each takes the
+   * next `claimRows` rows (Atomics.add) until none are left, so a worker on a busier core
+   * simply takes fewer. Absent: the worker computes all of [r0, r1).
+   */
+  claim?: number;
+  claimRows?: number;
 }
 
 export type ToWorker =
@@ -36,10 +43,13 @@ export type ToWorker =
 
 export type FromWorker =
   | { type: 'ready'; id: number; heapBase: number; shared: boolean }
-  /** Rows of the part finished so far. */
+  /** Rows of the part this worker finished so far. */
   | { type: 'progress'; id: number; rows: number }
-  /** The part is done; without a shared memory its D and D* travel here (transferred). */
-  | { type: 'result'; id: number; r0: number; r1: number; D?: Float32Array; Dstar?: Float32Array }
+  /**
+   * The part is done; without a shared memory its D and D* travel here (transferred). `rows`:
+   * the rows this worker computed (all of [r0, r1) unless it claimed rows with others).
+   */
+  | { type: 'result'; id: number; r0: number; r1: number; rows: number; D?: Float32Array; Dstar?: Float32Array }
   | { type: 'cancelled'; id: number }
   /** A failed request; `id` -1: not tied to one (a state that could not be set). */
   | { type: 'error'; id: number; message: string };

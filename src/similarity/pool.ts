@@ -39,6 +39,12 @@ export interface SimilarityPoolOptions {
    * caller maps ahead of time; default a new one.
    */
   memory?: WebAssembly.Memory;
+  /**
+   * Shared mode: cells (rows × columns) a worker takes at a time from what is left of a
+   * pass; default 2^18, a couple of ms of work, so that the workers end within one such band
+   * of each other.
+   */
+  bandCells?: number;
 }
 
 export interface PoolState {
@@ -80,6 +86,9 @@ export interface TileResult {
 }
 
 const PAGE = 65536;
+
+/** Cells a worker claims at a time by default: a couple of ms of work. */
+const DEFAULT_BAND_CELLS = 1 << 18;
 const MAX_PAGES = 16384; // the --maximumMemory of similarity.shared.wasm
 const DEFAULT_WINDOW_BYTES = 128 << 20;
 
@@ -153,6 +162,7 @@ export class SimilarityPool {
   private readonly memory: WebAssembly.Memory | null;
   private readonly base: number;
   private readonly windowBytes: number;
+  private readonly bandCells: number;
   private outstanding = 0;
   private current: Job | null = null;
   private pending: Job | null = null;
@@ -161,8 +171,9 @@ export class SimilarityPool {
   private failure: Error | null = null;
   private disposed = false;
 
-  private constructor(slots: Slot[], memory: WebAssembly.Memory | null, base: number, windowBytes: number) {
+  private constructor(slots: Slot[], memory: WebAssembly.Memory | null, base: number, windowBytes: number, bandCells: number) {
     this.slots = slots;
+    this.bandCells = bandCells;
     this.memory = memory;
     this.shared = memory !== null;
     this.base = base;
@@ -196,7 +207,8 @@ export class SimilarityPool {
       }
       const bases = await Promise.all(ready);
       const base = align64(Math.max(PAGE, ...bases));
-      pool = new SimilarityPool(slots, memory, base, Math.max(1 << 16, opts.sharedWindowBytes ?? DEFAULT_WINDOW_BYTES));
+      pool = new SimilarityPool(slots, memory, base, Math.max(1 << 16, opts.sharedWindowBytes ?? DEFAULT_WINDOW_BYTES),
+        Math.max(1, Math.floor(opts.bandCells ?? DEFAULT_BAND_CELLS)));
       return pool;
     } catch (e) {
       for (const s of slots) s.client.terminate();
@@ -377,6 +389,7 @@ export class SimilarityPool {
     const cols = job.cols;
     let end = job.rows;
     let scratch0 = 0;
+    let claim = 0;
     const scratchBytes = align64(kernelScratchBytes(cols, st.nJoints));
     if (this.memory) {
       // In place: one pass, whatever its size (the caller reads the memory itself).
@@ -386,18 +399,23 @@ export class SimilarityPool {
       job.outD = st.psiEnd;
       job.outS = align64(job.outD + n * cols * 4);
       scratch0 = align64(job.outS + n * cols * 4);
-      this.ensure(scratch0 + scratchBytes * this.slots.length);
+      claim = scratch0 + scratchBytes * this.slots.length;
+      this.ensure(claim + 64);
+      Atomics.store(new Int32Array(this.memory.buffer, claim, 1), 0, 0);
     }
     job.passStart = start;
     job.passEnd = end;
     const rows = end - start;
     const nParts = Math.min(this.slots.length, rows);
-    // Parts of equal work: on an upper triangle the first rows are the longest.
-    const bounds = splitRows(job.req, start, end, nParts);
+    // Shared memory: every worker gets the whole pass and claims bands of rows from one
+    // counter, so the work balances itself whatever the cores' load. Otherwise parts of equal
+    // work (on an upper triangle the first rows are the longest).
+    const claiming = this.memory !== null && nParts > 1;
+    const bounds = claiming ? [start, ...new Array<number>(nParts).fill(end)] : splitRows(job.req, start, end, nParts);
     job.partsLeft = 0;
     job.rowsFinished = 0;
     for (let k = 0; k < nParts; k++) {
-      const r0 = bounds[k]!;
+      const r0 = claiming ? start : bounds[k]!;
       const r1 = bounds[k + 1]!;
       if (r1 <= r0) continue;
       const slot = this.slots[k]!;
@@ -407,6 +425,7 @@ export class SimilarityPool {
       if (this.memory) {
         const at = (r0 - start) * cols * 4;
         out = { d: job.outD + at, s: job.outS + at, scratch: scratch0 + k * scratchBytes };
+        if (claiming) { out.claim = claim; out.claimRows = Math.max(1, Math.floor(this.bandCells / Math.max(1, cols))); }
       }
       let msg: Omit<Extract<ToWorker, { type: 'tile' }>, 'id'>;
       let transfer: ArrayBuffer[] = [];
@@ -447,7 +466,7 @@ export class SimilarityPool {
     if (!r) {
       if (!job.settled) this.abort(job, err);
     } else if (r.type === 'result' && !job.settled) {
-      job.rowsFinished += part.r1 - part.r0;
+      job.rowsFinished += r.rows;
       if (r.D && r.Dstar) {
         job.D.set(r.D, r.r0 * job.cols);
         job.Dstar.set(r.Dstar, r.r0 * job.cols);

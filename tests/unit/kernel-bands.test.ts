@@ -176,6 +176,33 @@ describe('the pool: symmetric and in-place results', () => {
     }
   });
 
+  it('workers taking bands of a few rows from one counter give the same cells as one thread', async () => {
+    // 600 cells a band: 2–3 rows of these tiles, so each request is a hundred claims or so.
+    const small = await createSimilarityPoolNode({ workers: 2, shared: true, bandCells: 600 });
+    try {
+      const N = 233;
+      const st = { psi: randomPsi(N, 15, 23), twin: TWIN15, weights: EQUAL15 };
+      small.setState(st);
+      const one = createKernelEngine();
+      one.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
+      const square = await small.compute({ i0: 0, i1: N, j0: 0, j1: N }, { symmetric: true, inPlace: true });
+      const alone = await one.square(1);
+      expect(Float32Array.from(square.D)).toEqual(Float32Array.from(alone.D));
+      expect(Float32Array.from(square.Dstar)).toEqual(Float32Array.from(alone.Dstar));
+      const req = { i0: 17, i1: 230, j0: 3, j1: 201 };
+      const rect = await small.compute(req);
+      const ref = reference(st, req);
+      expect(maxDiff(rect.D, ref.D)).toBeLessThan(TOL);
+      expect(maxDiff(rect.Dstar, ref.Dstar)).toBeLessThan(TOL);
+      const fractions: number[] = [];
+      await small.compute({ i0: 0, i1: N, j0: 0, j1: N }, { onProgress: (f) => fractions.push(f) });
+      expect(fractions.at(-1)).toBe(1);
+      expect(fractions.every((f, i) => i === 0 || f >= fractions[i - 1]!)).toBe(true);
+    } finally {
+      small.dispose();
+    }
+  });
+
   it('in-place results are views of the shared memory that the next request reuses', async () => {
     const N = 64;
     const st = { psi: randomPsi(N, 15, 4), twin: TWIN15, weights: EQUAL15 };
