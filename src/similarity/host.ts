@@ -29,6 +29,16 @@ function defaultYield(): Promise<void> {
   });
 }
 
+/**
+ * Rows to claim when `left` rows of a pass remain for `claimers` workers: a share of what is
+ * left (guided self-scheduling: large bands first, few claims), down to `minRows`, so that the
+ * workers finish within one small band of each other.
+ */
+export function claimSize(left: number, claimers: number, minRows: number): number {
+  if (left <= 0) return 0;
+  return Math.min(left, Math.max(minRows, Math.ceil(left / (2 * claimers))));
+}
+
 export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: ModuleLoader, yieldToEvents: () => Promise<void> = defaultYield): void {
   let kernel: SimilarityKernel | null = null;
   const cancelled = new Set<number>();
@@ -84,30 +94,45 @@ export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: Modu
     // Shared memory: the part is rows [r0, r1) of the pass and out.d its first row; with a
     // claim counter the workers of the pass take bands of rows from it in turn.
     const claims = msg.out?.claim !== undefined ? new Int32Array(k.memory.buffer, msg.out.claim, 1) : null;
-    const rowsPerTake = claims ? Math.max(1, msg.out!.claimRows ?? chunk) : chunk;
-    let next = r0;
-    const take = (): number => (claims ? r0 + Atomics.add(claims, 0, rowsPerTake) : next);
+    const claimers = Math.max(1, msg.out?.claimers ?? 1);
+    const minRows = Math.max(1, msg.out?.claimRows ?? chunk);
+    let taken = false;
+    const take = (): [number, number] | null => {
+      if (!claims) {
+        if (taken) return null;
+        taken = true;
+        return [r0, r1];
+      }
+      for (;;) {
+        const got = Atomics.load(claims, 0);
+        const band = claimSize(r1 - r0 - got, claimers, minRows);
+        if (band === 0) return null;
+        if (Atomics.compareExchange(claims, 0, got, got + band) === got) return [r0 + got, r0 + got + band];
+      }
+    };
     let done = 0;
     let lastReport = performance.now();
-    for (let r = take(); r < r1; r = take()) {
-      const e = Math.min(r1, r + rowsPerTake);
-      next = e;
-      if (msg.out) {
-        k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
-        if (msg.mirror) {
-          // Part rows start at out.d; the square matrix starts r0 rows earlier.
-          k.mirrorRows(msg.out.d - r0 * cols * 4, cols, r, e);
-          k.mirrorRows(msg.out.s - r0 * cols * 4, cols, r, e);
-        }
-      } else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
-      done += e - r;
-      if (e < r1) {
-        await yieldToEvents();
-        if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }
-        const now = performance.now();
-        if (now - lastReport >= PROGRESS_MS) {
-          lastReport = now;
-          port.post({ type: 'progress', id, rows: done });
+    for (let band = take(); band; band = take()) {
+      const [b0, b1] = band;
+      for (let r = b0; r < b1; r += chunk) {
+        const e = Math.min(b1, r + chunk);
+        if (msg.out) {
+          k.computeRows(p, r, e, msg.out.d + (r - r0) * cols * 4, msg.out.s + (r - r0) * cols * 4, cols);
+          if (msg.mirror) {
+            // Part rows start at out.d; the square matrix starts r0 rows earlier.
+            k.mirrorRows(msg.out.d - r0 * cols * 4, cols, r, e);
+            k.mirrorRows(msg.out.s - r0 * cols * 4, cols, r, e);
+          }
+        } else k.computeRowsInto(p, r, e, D!, Dstar, (r - r0) * cols);
+        done += e - r;
+        if (e < r1) {
+          await yieldToEvents();
+          if (cancelled.delete(id)) { port.post({ type: 'cancelled', id }); return; }
+          const now = performance.now();
+          if (now - lastReport >= PROGRESS_MS) {
+            lastReport = now;
+            port.post({ type: 'progress', id, rows: done });
+          }
         }
       }
     }

@@ -15,12 +15,14 @@ export interface SharedOut {
   /** kernelScratchBytes(cols, nJoints) bytes that only this worker uses during the part. */
   scratch: number;
   /**
-   * Byte offset of an Int32 that all workers of the part's pass count rows on: each takes the
-   * next `claimRows` rows (Atomics.add) until none are left, so a worker on a busier core
-   * simply takes fewer. Absent: the worker computes all of [r0, r1).
+   * Byte offset of an Int32 on which the `claimers` workers of the part's pass count the rows
+   * they took: each takes a share of what is left (at least `claimRows` rows) until none are
+   * left, so a worker on a busier core simply takes fewer. Absent: the worker computes all
+   * of [r0, r1).
    */
   claim?: number;
   claimRows?: number;
+  claimers?: number;
 }
 
 export type ToWorker =

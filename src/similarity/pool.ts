@@ -40,9 +40,9 @@ export interface SimilarityPoolOptions {
    */
   memory?: WebAssembly.Memory;
   /**
-   * Shared mode: cells (rows × columns) a worker takes at a time from what is left of a
-   * pass; default 2^18, a couple of ms of work, so that the workers end within one such band
-   * of each other.
+   * Shared mode: the fewest cells (rows × columns) a worker takes at a time from what is left
+   * of a pass (it takes larger shares while much is left); default 2^16, under a ms of work,
+   * so that the workers end within about that of each other.
    */
   bandCells?: number;
 }
@@ -87,8 +87,8 @@ export interface TileResult {
 
 const PAGE = 65536;
 
-/** Cells a worker claims at a time by default: a couple of ms of work. */
-const DEFAULT_BAND_CELLS = 1 << 18;
+/** Fewest cells a worker claims at a time by default: under a ms of work. */
+const DEFAULT_BAND_CELLS = 1 << 16;
 const MAX_PAGES = 16384; // the --maximumMemory of similarity.shared.wasm
 const DEFAULT_WINDOW_BYTES = 128 << 20;
 
@@ -425,7 +425,11 @@ export class SimilarityPool {
       if (this.memory) {
         const at = (r0 - start) * cols * 4;
         out = { d: job.outD + at, s: job.outS + at, scratch: scratch0 + k * scratchBytes };
-        if (claiming) { out.claim = claim; out.claimRows = Math.max(1, Math.floor(this.bandCells / Math.max(1, cols))); }
+        if (claiming) {
+          out.claim = claim;
+          out.claimRows = Math.max(1, Math.floor(this.bandCells / Math.max(1, cols)));
+          out.claimers = nParts;
+        }
       }
       let msg: Omit<Extract<ToWorker, { type: 'tile' }>, 'id'>;
       let transfer: ArrayBuffer[] = [];

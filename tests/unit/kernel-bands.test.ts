@@ -18,6 +18,7 @@ import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
 import { createSimilarityPoolNode, loadSimilarityKernelNode, prefaultMemory } from '../../src/node/kernelNode';
 import { sharedSimilarityMemory, type SimilarityPool } from '../../src/similarity/pool';
+import { claimSize } from '../../src/similarity/host';
 import { fillLowerFromUpper } from '../../src/similarity/symmetric';
 import { firstUpperColumn, splitRows, tileShape, wantedCells, type TileRequest } from '../../src/similarity/tile';
 import { describeData, listData, readData } from '../dataDir';
@@ -173,6 +174,22 @@ describe('the pool: symmetric and in-place results', () => {
       // All three agree to the bit: the cells are computed the same way whatever the split.
       expect(results[1]!.D).toEqual(Float32Array.from(results[0]!.D));
       expect(results[2]!.Dstar).toEqual(Float32Array.from(results[0]!.Dstar));
+    }
+  });
+
+  it('claimed bands cover a pass exactly once, shrink as it runs out, and never go below the minimum', () => {
+    for (const [rows, claimers, minRows] of [[1000, 2, 7], [5, 3, 2], [4096, 4, 1], [1, 2, 9]] as const) {
+      const bands: number[] = [];
+      for (let got = 0; ;) {
+        const b = claimSize(rows - got, claimers, minRows);
+        if (b === 0) break;
+        bands.push(b);
+        got += b;
+      }
+      expect(bands.reduce((a, b) => a + b, 0)).toBe(rows);
+      expect(bands.every((b, i) => i === 0 || b <= bands[i - 1]!)).toBe(true);
+      expect(bands.slice(0, -1).every((b) => b >= minRows)).toBe(true);
+      if (rows >= 1000) expect(bands[0]).toBe(Math.ceil(rows / (2 * claimers)));
     }
   });
 
