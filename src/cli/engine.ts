@@ -109,10 +109,14 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
   let poolState: EngineState | null = null;
   let localState: EngineState | null = null;
   let mapped: Promise<void> = Promise.resolve();
+  let mapping: AbortController | null = null;
   let ranHere = false;
   let ranOnPool = false;
   const ready = async (): Promise<SimilarityPool | DistanceEngine> => {
-    // Pages being mapped are not written meanwhile: requests wait for the mapping.
+    // Pages being mapped are not written meanwhile: the mapping thread stops where it is (the
+    // rest fault in as the kernels write them, on as many threads as compute) and the
+    // request waits for it to have stopped.
+    mapping?.abort();
     await mapped;
     if (pool) {
       if (state && poolState !== state) { pool.setState(state); poolState = state; }
@@ -142,7 +146,8 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
       return isPool(p) ? p.compute(req, { inPlace: true }) : p.rect(req);
     },
     reserve(bytes) {
-      mapped = prefaultMemory(memory, bytes);
+      mapping = new AbortController();
+      mapped = prefaultMemory(memory, bytes, mapping.signal);
       return mapped;
     },
     async dispose() {

@@ -79,11 +79,16 @@ export async function createSimilarityPoolNode(opts: { workers?: number; shared?
   });
 }
 
-// Plain JavaScript, so the thread starts in tens of milliseconds (no TypeScript loader).
+// Plain JavaScript, so the thread starts in tens of milliseconds (no TypeScript loader). It
+// looks at the stop word every 64 pages (256 KiB).
 const PREFAULT_CODE = `
 const { parentPort, workerData } = require('node:worker_threads');
 const words = new Int32Array(workerData.memory.buffer);
-for (let at = workerData.from; at < workerData.to; at += 4096) Atomics.add(words, at >> 2, 0);
+const stop = new Int32Array(workerData.stop);
+for (let at = workerData.from; at < workerData.to; at += 4096) {
+  if ((at & 0x3ffff) === 0 && Atomics.load(stop, 0) !== 0) break;
+  Atomics.add(words, at >> 2, 0);
+}
 parentPort.postMessage('done');
 `;
 
@@ -91,14 +96,17 @@ parentPort.postMessage('done');
  * Grows a shared memory to `bytes` and writes each new 4 KiB page once (an atomic add of 0)
  * on a separate thread, so the operating system maps the pages while the caller does
  * something else (parsing a file): a first touch costs about 3 ms per MB on some virtual
- * machines, more than the kernel needs to fill the page. Resolves when they are mapped.
+ * machines, more than the kernel needs to fill the page. Resolves when they are mapped, or
+ * soon after `signal` aborts (the pages not reached then fault in when first written).
  */
-export function prefaultMemory(memory: WebAssembly.Memory, bytes: number): Promise<void> {
+export function prefaultMemory(memory: WebAssembly.Memory, bytes: number, signal?: AbortSignal): Promise<void> {
   const from = memory.buffer.byteLength;
   const pages = Math.ceil((bytes - from) / PAGE_BYTES);
-  if (!(pages > 0)) return Promise.resolve();
+  if (!(pages > 0) || signal?.aborted) return Promise.resolve();
   memory.grow(pages);
-  const w = new Worker(PREFAULT_CODE, { eval: true, workerData: { memory, from, to: memory.buffer.byteLength } });
+  const stop = new SharedArrayBuffer(4);
+  const w = new Worker(PREFAULT_CODE, { eval: true, workerData: { memory, from, to: memory.buffer.byteLength, stop } });
+  signal?.addEventListener('abort', () => Atomics.store(new Int32Array(stop), 0, 1), { once: true });
   return new Promise<void>((resolve) => {
     const done = () => { resolve(); void w.terminate(); };
     w.once('message', done);

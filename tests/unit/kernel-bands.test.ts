@@ -244,6 +244,13 @@ describe('the pool: symmetric and in-place results', () => {
     expect(Array.from(new Int32Array(memory.buffer, 400, 3))).toEqual([7, 8, 9]);
     expect(new Int32Array(memory.buffer).slice(0, 100)).toEqual(before.slice(0, 100));
     await prefaultMemory(memory, 1 << 20); // already there: nothing to do
+    // Stopped on the way: it resolves, the memory has its size and still holds what it held.
+    const stop = new AbortController();
+    const stopping = prefaultMemory(memory, 200 << 20, stop.signal);
+    stop.abort();
+    await stopping;
+    expect(memory.buffer.byteLength).toBeGreaterThanOrEqual(200 << 20);
+    expect(Array.from(new Int32Array(memory.buffer, 400, 3))).toEqual([7, 8, 9]);
     const own = await createSimilarityPoolNode({ workers: 2, shared: true, memory });
     try {
       const N = 120;
