@@ -8,7 +8,7 @@
  * memory the chunks are claimed from a counter that all workers of a pass share
  * (docs/similarity-kernel.md §5).
  */
-import { chunkRowsFor, instantiateFromModule, type PreparedTile, type SimilarityKernel } from './kernel';
+import { chunkRowsFor, instantiateFromModule, warmUpModule, type PreparedTile, type SimilarityKernel } from './kernel';
 import type { HostPort } from '../lib/workerClient';
 import type { FromWorker, ToWorker } from './messages';
 
@@ -54,6 +54,10 @@ export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: Modu
     const module = await load(memory !== undefined);
     kernel = instantiateFromModule(module, memory);
     port.post({ type: 'ready', id, heapBase: kernel.heapBase, shared: kernel.shared });
+    // While the page or the command line prepares Ψ, a fresh worker has nothing to do: the
+    // module's optimised code is then ready for the first request (which waits in the queue
+    // for this).
+    warmUpModule(module);
   };
 
   const setState = (msg: Extract<ToWorker, { type: 'state' }>) => {

@@ -336,11 +336,36 @@ export class SimilarityKernel {
     const p = this.prepare({ i0: 0, i1: n, j0: 0, j1: n });
     const out = align64(p.end);
     this.ensure(out + n * n * 8);
+    const upper = this.prepare({ i0: 0, i1: n, j0: 0, j1: n, upper: true }, align64(out + n * n * 8));
+    this.ensure(upper.end);
     for (let k = 0; k < rounds; k++) {
       this.computeRows(p, 0, n, out, out + n * n * 4);
       this.computeRows(p, 0, n, out, 0);
+      this.computeRows(upper, 0, n, out, out + n * n * 4);
+      this.mirrorRows(out, n);
     }
   }
+}
+
+/**
+ * Runs every kernel function of `module` (similarity.wasm or similarity.shared.wasm) on a
+ * throwaway instance with a small memory of its own, so that V8 has optimised code for the
+ * module's real instances before their first request: what an idle worker does at start.
+ */
+export function warmUpModule(module: WebAssembly.Module): void {
+  const shared = importsMemory(module);
+  // The shared module declares a maximum; a smaller one is a valid import.
+  const memory = shared ? new WebAssembly.Memory({ initial: 8, maximum: 64, shared: true }) : undefined;
+  const k = instantiateFromModule(module, memory);
+  // One axial joint and one twin pair: both loops of the D + D* kernel run.
+  const frames = 64;
+  const psi = new Float32Array(frames * 3 * 4);
+  for (let i = 0; i < frames * 3; i++) {
+    const a = 0.05 * i;
+    psi.set([Math.cos(a), Math.sin(a), 0, 0], i * 4);
+  }
+  k.setState({ psi, twin: [0, 2, 1], weights: [1 / 3, 1 / 3, 1 / 3] });
+  k.warmUp();
 }
 
 function importsMemory(module: WebAssembly.Module): boolean {
