@@ -39,7 +39,7 @@ export interface DistanceEngine {
   rect(req: TileRequest): Promise<EngineResult>;
   /**
    * Maps `bytes` of result memory ahead of time on another thread, in parallel with whatever
-   * the caller does meanwhile (the pool; one thread has nothing to overlap it with).
+   * the caller does meanwhile (not createKernelEngine's own memory, which no other thread sees).
    */
   reserve(bytes: number): Promise<void>;
   /**
@@ -91,33 +91,72 @@ export function createKernelEngine(kernel: SimilarityKernel = loadSimilarityKern
 }
 
 /**
+ * A shared memory whose pages another thread maps ahead of time (`reserve`), while this one
+ * parses. `settle` stops that thread where it is and waits for it: pages being mapped must
+ * not be written meanwhile, and the pages it did not reach fault in as the kernels write them.
+ */
+function mappedMemory(): { memory: WebAssembly.Memory; reserve(bytes: number): Promise<void>; settle(): Promise<void> } {
+  const memory = sharedSimilarityMemory();
+  let mapped: Promise<void> = Promise.resolve();
+  let mapping: AbortController | null = null;
+  return {
+    memory,
+    reserve(bytes) {
+      mapping = new AbortController();
+      mapped = prefaultMemory(memory, bytes, mapping.signal);
+      return mapped;
+    },
+    settle() {
+      mapping?.abort();
+      return mapped;
+    },
+  };
+}
+
+/** A kernel on this thread over `memory` (shared, so that another thread can map it). */
+function kernelOnMemory(memory: WebAssembly.Memory): DistanceEngine {
+  return createKernelEngine(instantiateFromModule(similarityModuleNode(true), memory));
+}
+
+/**
+ * One kernel on this thread, as createKernelEngine, on a memory that `reserve` has mapped on
+ * another thread while the caller parses: the one-thread command line (docs/similarity-kernel.md §3).
+ */
+export function createMappedKernelEngine(): DistanceEngine {
+  const m = mappedMemory();
+  const here = kernelOnMemory(m.memory);
+  return {
+    name: here.name,
+    setState: (s) => here.setState(s),
+    square: async (step) => { await m.settle(); return here.square(step); },
+    rect: async (req) => { await m.settle(); return here.rect(req); },
+    reserve: (bytes) => m.reserve(bytes),
+    dispose: () => here.dispose(),
+  };
+}
+
+/**
  * A pool of `workers` worker_threads sharing one memory. Returned at once: the workers load
  * while the caller parses. A call made before they are all up does not wait for them: it runs
  * on this thread, with a kernel on the same (mapped) memory, which is quicker than waiting for
- * threads still starting (docs/similarity-kernel.md §3). If they cannot start, that kernel
+ * threads still starting (docs/similarity-kernel.md §5). If they cannot start, that kernel
  * takes over for good (`onFallback` says why).
  */
 export function createPoolEngine(workers: number, onFallback: (why: string) => void = () => {}): DistanceEngine {
-  const memory = sharedSimilarityMemory();
+  const m = mappedMemory();
   let pool: SimilarityPool | null = null;
-  const starting = createSimilarityPoolNode({ workers, shared: true, memory }).then(
+  const starting = createSimilarityPoolNode({ workers, shared: true, memory: m.memory }).then(
     (p) => { pool = p; },
     (e: unknown) => onFallback(e instanceof Error ? e.message : String(e)),
   );
-  let local: DistanceEngine | null = null;
+  let here: DistanceEngine | null = null;
   let state: EngineState | null = null;
   let poolState: EngineState | null = null;
-  let localState: EngineState | null = null;
-  let mapped: Promise<void> = Promise.resolve();
-  let mapping: AbortController | null = null;
+  let hereState: EngineState | null = null;
   let ranHere = false;
   let ranOnPool = false;
   const ready = async (): Promise<SimilarityPool | DistanceEngine> => {
-    // Pages being mapped are not written meanwhile: the mapping thread stops where it is (the
-    // rest fault in as the kernels write them, on as many threads as compute) and the
-    // request waits for it to have stopped.
-    mapping?.abort();
-    await mapped;
+    await m.settle();
     if (pool) {
       if (state && poolState !== state) { pool.setState(state); poolState = state; }
       ranOnPool = true;
@@ -125,9 +164,9 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
     }
     ranHere = true;
     // The pool and this kernel take turns on one memory: each call is awaited before the next.
-    local ??= createKernelEngine(instantiateFromModule(similarityModuleNode(true), memory));
-    if (state && localState !== state) { local.setState(state); localState = state; }
-    return local;
+    here ??= kernelOnMemory(m.memory);
+    if (state && hereState !== state) { here.setState(state); hereState = state; }
+    return here;
   };
   const isPool = (x: SimilarityPool | DistanceEngine): x is SimilarityPool => 'compute' in x;
   return {
@@ -145,11 +184,7 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
       const p = await ready();
       return isPool(p) ? p.compute(req, { inPlace: true }) : p.rect(req);
     },
-    reserve(bytes) {
-      mapping = new AbortController();
-      mapped = prefaultMemory(memory, bytes, mapping.signal);
-      return mapped;
-    },
+    reserve: (bytes) => m.reserve(bytes),
     async dispose() {
       await starting;
       (pool as SimilarityPool | null)?.dispose();
@@ -159,5 +194,5 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
 
 /** `jobs` threads: a pool when more than one, else a kernel on this thread. */
 export function createDistanceEngine(jobs: number, onFallback?: (why: string) => void): DistanceEngine {
-  return jobs > 1 ? createPoolEngine(jobs, onFallback) : createKernelEngine();
+  return jobs > 1 ? createPoolEngine(jobs, onFallback) : createMappedKernelEngine();
 }

@@ -12,7 +12,7 @@ import { bodyState, selectFrames } from '../../src/mocap/state';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { createKernelEngine, createPoolEngine } from '../../src/cli/engine';
+import { createKernelEngine, createMappedKernelEngine, createPoolEngine } from '../../src/cli/engine';
 import { writeRectNpy, writeSymmetricNpy } from '../../src/cli/npyWriter';
 import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
@@ -126,20 +126,25 @@ describe('mirroring the upper triangle into the lower one', () => {
     }
   });
 
-  it('the single-thread engine gives the reference D and D*, exactly symmetric', async () => {
+  it('the single-thread engines (own memory, or a memory mapped on another thread) give the reference D and D*, exactly symmetric', async () => {
     const N = 150;
     const st = { psi: randomPsi(N, 15, 8), twin: TWIN15, weights: EQUAL15 };
-    const engine = createKernelEngine();
-    engine.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
-    for (const step of [1, 4]) {
-      const r = await engine.square(step);
-      const ref = reference(st, { i0: 0, i1: N, j0: 0, j1: N, step });
-      expect(maxDiff(r.D, ref.D)).toBeLessThan(TOL);
-      expect(maxDiff(r.Dstar, ref.Dstar)).toBeLessThan(TOL);
-      for (let a = 0; a < r.rows; a++) for (let b = 0; b < a; b++) {
-        expect(r.D[a * r.rows + b]).toBe(r.D[b * r.rows + a]);
-        expect(r.Dstar[a * r.rows + b]).toBe(r.Dstar[b * r.rows + a]);
+    const mapped = createMappedKernelEngine();
+    // Still mapping when the first request comes: it stops the mapping and computes.
+    void mapped.reserve(64 << 20);
+    for (const engine of [createKernelEngine(), mapped]) {
+      engine.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
+      for (const step of [1, 4]) {
+        const r = await engine.square(step);
+        const ref = reference(st, { i0: 0, i1: N, j0: 0, j1: N, step });
+        expect(maxDiff(r.D, ref.D)).toBeLessThan(TOL);
+        expect(maxDiff(r.Dstar, ref.Dstar)).toBeLessThan(TOL);
+        for (let a = 0; a < r.rows; a++) for (let b = 0; b < a; b++) {
+          expect(r.D[a * r.rows + b]).toBe(r.D[b * r.rows + a]);
+          expect(r.Dstar[a * r.rows + b]).toBe(r.Dstar[b * r.rows + a]);
+        }
       }
+      await engine.dispose();
     }
   });
 });
