@@ -56,8 +56,12 @@ export function serveSimilarity(port: HostPort<ToWorker, FromWorker>, load: Modu
     port.post({ type: 'ready', id, heapBase: kernel.heapBase, shared: kernel.shared });
     // While the page or the command line prepares Ψ, a fresh worker has nothing to do: the
     // module's optimised code is then ready for the first request (which waits in the queue
-    // for this).
-    warmUpModule(module);
+    // for this). Only a head start: a failure here would be one no request asked for.
+    try {
+      warmUpModule(module);
+    } catch {
+      // the first request compiles what it runs
+    }
   };
 
   const setState = (msg: Extract<ToWorker, { type: 'state' }>) => {
