@@ -86,11 +86,10 @@ export interface TileResult {
 }
 
 const PAGE = 65536;
-
-/** Fewest cells a worker claims at a time by default: under a ms of work. */
-const DEFAULT_BAND_CELLS = 1 << 16;
 const MAX_PAGES = 16384; // the --maximumMemory of similarity.shared.wasm
 const DEFAULT_WINDOW_BYTES = 128 << 20;
+/** Fewest cells a worker claims at a time by default: under a ms of work. */
+const DEFAULT_BAND_CELLS = 1 << 16;
 
 interface Job {
   req: TileRequest;
