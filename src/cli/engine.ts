@@ -54,6 +54,9 @@ export function resultBytes(cells: number, nFrames: number, nJoints: number): nu
   return 8 * cells + 16 * nFrames * nJoints + (4 << 20);
 }
 
+/** How long dispose() waits at most for a pool that is still starting. */
+const DISPOSE_WAIT_MS = 10_000;
+
 /** Rows per band of a square result on one thread: what was just computed is mirrored while in cache. */
 const MIRROR_BAND = 256;
 
@@ -145,9 +148,10 @@ export function createMappedKernelEngine(): DistanceEngine {
 export function createPoolEngine(workers: number, onFallback: (why: string) => void = () => {}): DistanceEngine {
   const m = mappedMemory();
   let pool: SimilarityPool | null = null;
+  let failed = false;
   const starting = createSimilarityPoolNode({ workers, shared: true, memory: m.memory }).then(
     (p) => { pool = p; },
-    (e: unknown) => onFallback(e instanceof Error ? e.message : String(e)),
+    (e: unknown) => { failed = true; onFallback(e instanceof Error ? e.message : String(e)); },
   );
   let here: DistanceEngine | null = null;
   let state: EngineState | null = null;
@@ -171,6 +175,7 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
   const isPool = (x: SimilarityPool | DistanceEngine): x is SimilarityPool => 'compute' in x;
   return {
     get name() {
+      if (failed) return 'wasm-simd, this thread (the worker pool could not start)';
       if (!ranHere) return `wasm-simd, ${workers} workers`;
       return ranOnPool ? `wasm-simd, ${workers} workers (this thread until they started)` : 'wasm-simd, this thread (the workers were still starting)';
     },
@@ -186,7 +191,9 @@ export function createPoolEngine(workers: number, onFallback: (why: string) => v
     },
     reserve: (bytes) => m.reserve(bytes),
     async dispose() {
-      await starting;
+      // A pool still starting is waited for (bounded: a start that hangs must not keep the
+      // caller), so that the process does not end in the middle of it.
+      await Promise.race([starting, new Promise<void>((r) => setTimeout(r, DISPOSE_WAIT_MS).unref())]);
       (pool as SimilarityPool | null)?.dispose();
     },
   };
