@@ -39,6 +39,12 @@ export interface SimilarityPoolOptions {
    * caller maps ahead of time; default a new one.
    */
   memory?: WebAssembly.Memory;
+  /**
+   * Shared mode: the fewest cells (rows × columns) a worker takes at a time from what is left
+   * of a pass (it takes larger shares while much is left); default 2^16, under a ms of work,
+   * so that the workers end within about that of each other.
+   */
+  bandCells?: number;
 }
 
 export interface PoolState {
@@ -82,6 +88,8 @@ export interface TileResult {
 const PAGE = 65536;
 const MAX_PAGES = 16384; // the --maximumMemory of similarity.shared.wasm
 const DEFAULT_WINDOW_BYTES = 128 << 20;
+/** Fewest cells a worker claims at a time by default: under a ms of work. */
+const DEFAULT_BAND_CELLS = 1 << 16;
 
 interface Job {
   req: TileRequest;
@@ -153,6 +161,7 @@ export class SimilarityPool {
   private readonly memory: WebAssembly.Memory | null;
   private readonly base: number;
   private readonly windowBytes: number;
+  private readonly bandCells: number;
   private outstanding = 0;
   private current: Job | null = null;
   private pending: Job | null = null;
@@ -161,8 +170,9 @@ export class SimilarityPool {
   private failure: Error | null = null;
   private disposed = false;
 
-  private constructor(slots: Slot[], memory: WebAssembly.Memory | null, base: number, windowBytes: number) {
+  private constructor(slots: Slot[], memory: WebAssembly.Memory | null, base: number, windowBytes: number, bandCells: number) {
     this.slots = slots;
+    this.bandCells = bandCells;
     this.memory = memory;
     this.shared = memory !== null;
     this.base = base;
@@ -196,7 +206,8 @@ export class SimilarityPool {
       }
       const bases = await Promise.all(ready);
       const base = align64(Math.max(PAGE, ...bases));
-      pool = new SimilarityPool(slots, memory, base, Math.max(1 << 16, opts.sharedWindowBytes ?? DEFAULT_WINDOW_BYTES));
+      pool = new SimilarityPool(slots, memory, base, Math.max(1 << 16, opts.sharedWindowBytes ?? DEFAULT_WINDOW_BYTES),
+        Math.max(1, Math.floor(opts.bandCells ?? DEFAULT_BAND_CELLS)));
       return pool;
     } catch (e) {
       for (const s of slots) s.client.terminate();
@@ -377,6 +388,7 @@ export class SimilarityPool {
     const cols = job.cols;
     let end = job.rows;
     let scratch0 = 0;
+    let claim = 0;
     const scratchBytes = align64(kernelScratchBytes(cols, st.nJoints));
     if (this.memory) {
       // In place: one pass, whatever its size (the caller reads the memory itself).
@@ -386,18 +398,23 @@ export class SimilarityPool {
       job.outD = st.psiEnd;
       job.outS = align64(job.outD + n * cols * 4);
       scratch0 = align64(job.outS + n * cols * 4);
-      this.ensure(scratch0 + scratchBytes * this.slots.length);
+      claim = scratch0 + scratchBytes * this.slots.length;
+      this.ensure(claim + 64);
+      Atomics.store(new Int32Array(this.memory.buffer, claim, 1), 0, 0);
     }
     job.passStart = start;
     job.passEnd = end;
     const rows = end - start;
     const nParts = Math.min(this.slots.length, rows);
-    // Parts of equal work: on an upper triangle the first rows are the longest.
-    const bounds = splitRows(job.req, start, end, nParts);
+    // Shared memory: every worker gets the whole pass and claims bands of rows from one
+    // counter, so the work balances itself whatever the cores' load. Otherwise parts of equal
+    // work (on an upper triangle the first rows are the longest).
+    const claiming = this.memory !== null && nParts > 1;
+    const bounds = claiming ? [start, ...new Array<number>(nParts).fill(end)] : splitRows(job.req, start, end, nParts);
     job.partsLeft = 0;
     job.rowsFinished = 0;
     for (let k = 0; k < nParts; k++) {
-      const r0 = bounds[k]!;
+      const r0 = claiming ? start : bounds[k]!;
       const r1 = bounds[k + 1]!;
       if (r1 <= r0) continue;
       const slot = this.slots[k]!;
@@ -407,6 +424,11 @@ export class SimilarityPool {
       if (this.memory) {
         const at = (r0 - start) * cols * 4;
         out = { d: job.outD + at, s: job.outS + at, scratch: scratch0 + k * scratchBytes };
+        if (claiming) {
+          out.claim = claim;
+          out.claimRows = Math.max(1, Math.floor(this.bandCells / Math.max(1, cols)));
+          out.claimers = nParts;
+        }
       }
       let msg: Omit<Extract<ToWorker, { type: 'tile' }>, 'id'>;
       let transfer: ArrayBuffer[] = [];
@@ -447,7 +469,7 @@ export class SimilarityPool {
     if (!r) {
       if (!job.settled) this.abort(job, err);
     } else if (r.type === 'result' && !job.settled) {
-      job.rowsFinished += part.r1 - part.r0;
+      job.rowsFinished += r.rows;
       if (r.D && r.Dstar) {
         job.D.set(r.D, r.r0 * job.cols);
         job.Dstar.set(r.Dstar, r.r0 * job.cols);

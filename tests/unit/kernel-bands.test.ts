@@ -12,12 +12,13 @@ import { bodyState, selectFrames } from '../../src/mocap/state';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { createKernelEngine, createPoolEngine } from '../../src/cli/engine';
+import { createKernelEngine, createMappedKernelEngine, createPoolEngine } from '../../src/cli/engine';
 import { writeRectNpy, writeSymmetricNpy } from '../../src/cli/npyWriter';
 import { decodeNpy } from '../../src/similarity/npy';
 import type { SimilarityKernel } from '../../src/similarity/kernel';
 import { createSimilarityPoolNode, loadSimilarityKernelNode, prefaultMemory } from '../../src/node/kernelNode';
 import { sharedSimilarityMemory, type SimilarityPool } from '../../src/similarity/pool';
+import { claimSize } from '../../src/similarity/host';
 import { fillLowerFromUpper } from '../../src/similarity/symmetric';
 import { firstUpperColumn, splitRows, tileShape, wantedCells, type TileRequest } from '../../src/similarity/tile';
 import { describeData, listData, readData } from '../dataDir';
@@ -125,20 +126,25 @@ describe('mirroring the upper triangle into the lower one', () => {
     }
   });
 
-  it('the single-thread engine gives the reference D and D*, exactly symmetric', async () => {
+  it('the single-thread engines (own memory, or a memory mapped on another thread) give the reference D and D*, exactly symmetric', async () => {
     const N = 150;
     const st = { psi: randomPsi(N, 15, 8), twin: TWIN15, weights: EQUAL15 };
-    const engine = createKernelEngine();
-    engine.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
-    for (const step of [1, 4]) {
-      const r = await engine.square(step);
-      const ref = reference(st, { i0: 0, i1: N, j0: 0, j1: N, step });
-      expect(maxDiff(r.D, ref.D)).toBeLessThan(TOL);
-      expect(maxDiff(r.Dstar, ref.Dstar)).toBeLessThan(TOL);
-      for (let a = 0; a < r.rows; a++) for (let b = 0; b < a; b++) {
-        expect(r.D[a * r.rows + b]).toBe(r.D[b * r.rows + a]);
-        expect(r.Dstar[a * r.rows + b]).toBe(r.Dstar[b * r.rows + a]);
+    const mapped = createMappedKernelEngine();
+    // Still mapping when the first request comes: it stops the mapping and computes.
+    void mapped.reserve(64 << 20);
+    for (const engine of [createKernelEngine(), mapped]) {
+      engine.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
+      for (const step of [1, 4]) {
+        const r = await engine.square(step);
+        const ref = reference(st, { i0: 0, i1: N, j0: 0, j1: N, step });
+        expect(maxDiff(r.D, ref.D)).toBeLessThan(TOL);
+        expect(maxDiff(r.Dstar, ref.Dstar)).toBeLessThan(TOL);
+        for (let a = 0; a < r.rows; a++) for (let b = 0; b < a; b++) {
+          expect(r.D[a * r.rows + b]).toBe(r.D[b * r.rows + a]);
+          expect(r.Dstar[a * r.rows + b]).toBe(r.Dstar[b * r.rows + a]);
+        }
       }
+      await engine.dispose();
     }
   });
 });
@@ -176,6 +182,49 @@ describe('the pool: symmetric and in-place results', () => {
     }
   });
 
+  it('claimed bands cover a pass exactly once, shrink as it runs out, and never go below the minimum', () => {
+    for (const [rows, claimers, minRows] of [[1000, 2, 7], [5, 3, 2], [4096, 4, 1], [1, 2, 9]] as const) {
+      const bands: number[] = [];
+      for (let got = 0; ;) {
+        const b = claimSize(rows - got, claimers, minRows);
+        if (b === 0) break;
+        bands.push(b);
+        got += b;
+      }
+      expect(bands.reduce((a, b) => a + b, 0)).toBe(rows);
+      expect(bands.every((b, i) => i === 0 || b <= bands[i - 1]!)).toBe(true);
+      expect(bands.slice(0, -1).every((b) => b >= minRows)).toBe(true);
+      if (rows >= 1000) expect(bands[0]).toBe(Math.ceil(rows / (2 * claimers)));
+    }
+  });
+
+  it('workers taking bands of a few rows from one counter give the same cells as one thread', async () => {
+    // 600 cells a band: 2–3 rows of these tiles, so each request is a hundred claims or so.
+    const small = await createSimilarityPoolNode({ workers: 2, shared: true, bandCells: 600 });
+    try {
+      const N = 233;
+      const st = { psi: randomPsi(N, 15, 23), twin: TWIN15, weights: EQUAL15 };
+      small.setState(st);
+      const one = createKernelEngine();
+      one.setState({ psi: Float32Array.from(st.psi), twin: st.twin, weights: st.weights });
+      const square = await small.compute({ i0: 0, i1: N, j0: 0, j1: N }, { symmetric: true, inPlace: true });
+      const alone = await one.square(1);
+      expect(Float32Array.from(square.D)).toEqual(Float32Array.from(alone.D));
+      expect(Float32Array.from(square.Dstar)).toEqual(Float32Array.from(alone.Dstar));
+      const req = { i0: 17, i1: 230, j0: 3, j1: 201 };
+      const rect = await small.compute(req);
+      const ref = reference(st, req);
+      expect(maxDiff(rect.D, ref.D)).toBeLessThan(TOL);
+      expect(maxDiff(rect.Dstar, ref.Dstar)).toBeLessThan(TOL);
+      const fractions: number[] = [];
+      await small.compute({ i0: 0, i1: N, j0: 0, j1: N }, { onProgress: (f) => fractions.push(f) });
+      expect(fractions.at(-1)).toBe(1);
+      expect(fractions.every((f, i) => i === 0 || f >= fractions[i - 1]!)).toBe(true);
+    } finally {
+      small.dispose();
+    }
+  });
+
   it('in-place results are views of the shared memory that the next request reuses', async () => {
     const N = 64;
     const st = { psi: randomPsi(N, 15, 4), twin: TWIN15, weights: EQUAL15 };
@@ -200,6 +249,13 @@ describe('the pool: symmetric and in-place results', () => {
     expect(Array.from(new Int32Array(memory.buffer, 400, 3))).toEqual([7, 8, 9]);
     expect(new Int32Array(memory.buffer).slice(0, 100)).toEqual(before.slice(0, 100));
     await prefaultMemory(memory, 1 << 20); // already there: nothing to do
+    // Stopped on the way: it resolves, the memory has its size and still holds what it held.
+    const stop = new AbortController();
+    const stopping = prefaultMemory(memory, 200 << 20, stop.signal);
+    stop.abort();
+    await stopping;
+    expect(memory.buffer.byteLength).toBeGreaterThanOrEqual(200 << 20);
+    expect(Array.from(new Int32Array(memory.buffer, 400, 3))).toEqual([7, 8, 9]);
     const own = await createSimilarityPoolNode({ workers: 2, shared: true, memory });
     try {
       const N = 120;
