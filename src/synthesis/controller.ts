@@ -76,6 +76,11 @@ export interface SynthesisController {
   status(): SynthesisStatus;
 }
 
+/** The status line of a reached target: `reached target in 7.4 s (3 paths)`. */
+export function reachedText(seconds: number, paths: number): string {
+  return `reached target in ${seconds.toFixed(1)} s (${paths} path${paths === 1 ? '' : 's'})`;
+}
+
 export function createSynthesisController(model: SynthesisModel, options: Partial<ControllerOptions> = {}): SynthesisController {
   const opts: ControllerOptions = { seed: 1, mode: 'target', ...DEFAULT_MARKOV, ...DEFAULT_PLAY, ...options };
   const fps = model.source.clip.fps;
@@ -188,7 +193,7 @@ export function createSynthesisController(model: SynthesisModel, options: Partia
       if (!target) return { reached: false, timeToTarget_s: null, paths: history.length, distance_m: null, text: opts.mode === 'random' ? 'random walk' : 'no target' };
       if (reachedAt !== null) {
         const t = (reachedAt - targetSince) / fps;
-        return { reached: true, timeToTarget_s: t, paths: reachedPaths, distance_m: d, text: `reached target in ${t.toFixed(1)} s (${reachedPaths} path${reachedPaths === 1 ? '' : 's'})` };
+        return { reached: true, timeToTarget_s: t, paths: reachedPaths, distance_m: d, text: reachedText(t, reachedPaths) };
       }
       return { reached: false, timeToTarget_s: null, paths: pathsSince, distance_m: d, text: d === null ? 'ready' : `still walking (distance ${d.toFixed(1)} m)` };
     },

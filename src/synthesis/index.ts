@@ -21,10 +21,15 @@ export {
   type DriveMode, type MarkovOptions, type PlannedPath, type Situation, type TransitionRow,
 } from './markov';
 export { DEFAULT_PLAY, PathPlayer, type BlendMethod, type PlayOptions, type SynthesisFrame } from './player';
-export { createSynthesisController, type ControllerOptions, type PlayedPath, type SynthesisController, type SynthesisStatus } from './controller';
+export { createSynthesisController, reachedText, type ControllerOptions, type PlayedPath, type SynthesisController, type SynthesisStatus } from './controller';
 export { pathSequence, recordingInChunks, recordSynthesis, type PathEntry, type RecordOptions, type SynthesisRecording } from './record';
 export { footSkate, frameJumps, maxTransitionJumpDeg, pathSteps, SKATE, sourceMaxJumpDeg, type SkateOptions } from './measures';
 export { footJoints, floorHeight, footholds, lowestJoint } from './feet';
 export { seededRandom, drawIndex, type Random } from './random';
 export { writeAmc } from './amcWriter';
 export { writeBvh } from './bvhWriter';
+export {
+  buildSpriteModel, createSpriteController, defaultSpriteOptions, recordSpriteWalk, spriteRow,
+  type SpriteController, type SpriteFrame, type SpriteModel, type SpriteMode, type SpriteOptions, type SpritePath,
+  type SpriteStatus, type SpriteTrack, type SpriteWalk,
+} from './sprite';

@@ -88,11 +88,19 @@ export function graphStates(g: MotionGraph): SynthesisState[] {
  */
 export function graphTraversals(g: MotionGraph, source: SynthesisSource): Traversal[] {
   const clip = source.clip;
-  const index = (f: number): number => {
+  return edgeTraversals(g, clip.fps, (f) => {
     const i = clipIndex(clip, f);
     if (i < 0) throw new RangeError(`synthesis: frame ${f} of the motion graph is not in ${clip.name} (frames ${clip.frameNumbers[0]}–${clip.frameNumbers[clip.nFrames - 1]})`);
     return i;
-  };
+  });
+}
+
+/**
+ * The traversals of a graph's edges and its dwells (held at least MIN_DWELL_S) in the frames of
+ * any recording: `index` maps a graph frame to the recording's frame index (and throws outside
+ * it), `fps` is the recording's.
+ */
+export function edgeTraversals(g: MotionGraph, fps: number, index: (graphFrame: number) => number): Traversal[] {
   const out: Traversal[] = [];
   for (const e of g.edges) {
     if (e.inferred) continue;
@@ -103,7 +111,7 @@ export function graphTraversals(g: MotionGraph, source: SynthesisSource): Traver
       out.push({ edge: e, from: s.backward ? e.to : e.from, to: s.backward ? e.from : e.to, a, b });
     }
   }
-  const minDwell = Math.max(2, Math.round(MIN_DWELL_S * clip.fps));
+  const minDwell = Math.max(2, Math.round(MIN_DWELL_S * fps));
   for (const nd of g.nodes) {
     if (nd.inferred) continue;
     for (const [d0, d1] of nd.dwell) {
@@ -117,16 +125,26 @@ export function graphTraversals(g: MotionGraph, source: SynthesisSource): Traver
 
 /** The played variants of the traversals: as recorded, backward (reversible edges), and all mirrored. */
 export function playedPaths(traversals: Traversal[], states: SynthesisState[], g: MotionGraph, source: SynthesisSource): SynthesisPath[] {
+  return playedVariants(traversals, states, g, (index, t, backward, mirrored) => makePath(source, index, t, backward, mirrored));
+}
+
+/**
+ * Each traversal as recorded, backward when its edge is reversible, and the mirror image of both
+ * (the mirrored edge, between the mirror states), made into paths by `make` (called with the
+ * variant's edge and states, and its position in the list).
+ */
+export function playedVariants<P>(traversals: Traversal[], states: SynthesisState[], g: MotionGraph,
+  make: (index: number, t: Traversal, backward: boolean, mirrored: boolean) => P): P[] {
   const mirrorState = new Map(states.map((s) => [s.id, s.mirror]));
   const edges = new Map(g.edges.map((e) => [e.id, e]));
-  const out: SynthesisPath[] = [];
+  const out: P[] = [];
   const add = (t: Traversal, backward: boolean, mirrored: boolean) => {
     let edge = t.edge;
     if (mirrored && edge) edge = edge.mirrorOf ? edges.get(edge.mirrorOf) ?? edge : edge;
     let from = backward ? t.to : t.from;
     let to = backward ? t.from : t.to;
     if (mirrored) { from = mirrorState.get(from) ?? from; to = mirrorState.get(to) ?? to; }
-    out.push(makePath(source, out.length, { edge, from, to, a: t.a, b: t.b }, backward, mirrored));
+    out.push(make(out.length, { edge, from, to, a: t.a, b: t.b }, backward, mirrored));
   };
   for (const t of traversals) {
     for (const mirrored of [false, true]) {

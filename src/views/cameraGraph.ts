@@ -30,6 +30,8 @@ export interface CameraGraphOptions {
   onPick?: (s: RecordingSpans, k: number) => void;
   /** The exports' file stem. */
   stem: () => string;
+  /** A graph was read (again) from this recording. */
+  onAnalysis?: (a: MotionAnalysis, session: MaskSession) => void;
 }
 
 export interface CameraGraph {
@@ -59,6 +61,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
   let view: GraphView | null = null;
   let input: MotionInput | null = null;
   let analysis: MotionAnalysis | null = null;
+  let readFrom: MaskSession | null = null;
   let running: AbortController | null = null;
   const picks = new Map<string, number>();
 
@@ -110,6 +113,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
     host.dataset.edges = String(paths);
     host.dataset.labels = c.labels.join(' ');
     exportsRow.hidden = false;
+    if (readFrom) opts.onAnalysis?.(a, readFrom);
   }
 
   exportsRow.querySelector('button')!.addEventListener('click', () => {
@@ -127,6 +131,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
       await new Promise((r) => setTimeout(r, 30));
       try {
         input = recordingGraphInput(session);
+        readFrom = session;
       } catch (e) {
         status.textContent = `The motion graph could not be read: ${e instanceof Error ? e.message : String(e)}`;
         return;

@@ -25,6 +25,7 @@ import { mountCameraGraph, type AnalyseGraph } from './cameraGraph';
 import { drawBodyImage, drawMaskGrid, drawMaskOverlay, LiveTriangle } from './cameraDraw';
 import { downloadBlob } from './download';
 import { mountSpanOverlay, type SpanOverlay } from './graphView';
+import { mountSpriteStage } from './spriteStage';
 import { mountTriangle as defaultMountTriangle, type TriangleView } from './triangle';
 
 export type { AnalyseGraph } from './cameraGraph';
@@ -491,10 +492,12 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
     for (const f of recordingNpy(s, cam.stem)) downloadBlob(new Blob([f.bytes as BlobPart], { type: f.type }), f.name);
   });
 
-  // ---- the recording's motion graph (the page's graph job and graph view)
+  // ---- the recording's motion graph (the page's graph job and graph view), and the sprite it drives
+  const sprite = mountSpriteStage(graphOut.insertAdjacentElement('afterend', document.createElement('section')) as HTMLElement);
   const graph = mountCameraGraph(graphOut, {
     analyse: deps.analyseGraph,
     stem: () => cam.stem,
+    onAnalysis: (a, s) => { if (cam.lastMask) sprite.setRecording(s, a.graph, cam.lastMask); },
     onHover: (h) => {
       spans?.setSpans(h?.spans ?? null, h ? (h.kind === 'state' ? 'cells' : 'ridges') : null);
     },
@@ -521,6 +524,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
     destroy() {
       cam.destroy();
       graph.destroy();
+      sprite.destroy();
       spans?.destroy();
       fullView?.destroy();
       root.remove();

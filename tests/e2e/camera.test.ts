@@ -12,18 +12,18 @@
  * build instead.
  */
 import { chromium, type BrowserContext, type Page } from 'playwright-core';
-import { closeSync, existsSync, mkdirSync, mkdtempSync, openSync, rmSync, writeFileSync, writeSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import { backgroundImage, figureFrame, figureMask, performancePose, type Performance } from '../../src/camera/figure';
+import { figureMask, performancePose, type Performance } from '../../src/camera/figure';
 import { centroid, maskMoments } from '../../src/camera/grid';
 import { growShrink } from '../../src/camera/image';
 import { decodeNpy } from '../../src/similarity/npy';
-import { y4mFrame, y4mHeader } from '../../src/camera/y4m';
 import { DATA_DIR } from '../dataDir';
 import { writeWebm } from '../webm';
 import { ARTIFACTS } from './browser';
+import { waitForEmptyScene, writeFakeWebcam } from './fakeWebcam';
 
 const W = 640;
 const H = 480;
@@ -61,15 +61,6 @@ function truthOf(k: number): Truth {
   return { area: m.area, cx: c.x + x0, cy: c.y + y0 };
 }
 
-function writeClip(path: string): void {
-  const bg = backgroundImage(W, H);
-  const fd = openSync(path, 'w');
-  writeSync(fd, y4mHeader(W, H, FPS));
-  const buf = new Uint8Array(W * H * 3 / 2 + 6);
-  for (let k = 0; k < TOTAL; k++) writeSync(fd, y4mFrame(figureFrame(performancePose(PERF, k), W, H, bg, 3, k + 1), W, H, buf));
-  closeSync(fd);
-}
-
 async function launch(extra: string[]): Promise<{ context: BrowserContext; page: Page; problems: string[]; close(): Promise<void> }> {
   const dir = mkdtempSync(join(tmpdir(), 'pp-cam-'));
   const context = await chromium.launchPersistentContext(dir, {
@@ -81,46 +72,6 @@ async function launch(extra: string[]): Promise<{ context: BrowserContext; page:
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   return { context, page, problems, async close() { await context.close(); rmSync(dir, { recursive: true, force: true }); } };
-}
-
-/** A 64 × 48 picture of the empty scene, to recognise it in the camera's picture. */
-function smallBackground(): number[] {
-  const bg = backgroundImage(W, H);
-  const out: number[] = [];
-  for (let y = 0; y < 48; y++) for (let x = 0; x < 64; x++) {
-    const q = ((y * 10 + 5) * W + x * 10 + 5) * 4;
-    out.push(bg[q]!, bg[q + 1]!, bg[q + 2]!);
-  }
-  return out;
-}
-
-/**
- * Waits until the video shows the empty scene; with `fresh`, until it has just become empty
- * (the clip looped), so the whole empty stretch is ahead.
- */
-async function waitForEmptyScene(page: Page, fresh: boolean): Promise<void> {
-  await page.evaluate(async ([ref, needTransition]) => {
-    const v = document.querySelector<HTMLVideoElement>('[data-testid="camera-video"]')!;
-    const c = document.createElement('canvas');
-    c.width = 640; c.height = 480;
-    const g = c.getContext('2d', { willReadFrequently: true })!;
-    let sawFigure = !needTransition;
-    const t0 = performance.now();
-    for (;;) {
-      g.drawImage(v, 0, 0, 640, 480);
-      const d = g.getImageData(0, 0, 640, 480).data;
-      let diff = 0;
-      for (let y = 0, k = 0; y < 48; y++) for (let x = 0; x < 64; x++, k += 3) {
-        const q = ((y * 10 + 5) * 640 + x * 10 + 5) * 4;
-        diff += Math.abs(d[q]! - ref[k]!) + Math.abs(d[q + 1]! - ref[k + 1]!) + Math.abs(d[q + 2]! - ref[k + 2]!);
-      }
-      const empty = diff / (64 * 48 * 3) < 3;
-      if (!empty) sawFigure = true;
-      else if (sawFigure) return;
-      if (performance.now() - t0 > 30_000) throw new Error('the camera never showed the empty scene');
-      await new Promise((r) => setTimeout(r, 20));
-    }
-  }, [smallBackground(), fresh] as const);
 }
 
 const panelData = (page: Page) => page.evaluate(() => ({ ...document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset }));
@@ -136,7 +87,7 @@ async function waitData(page: Page, key: string, test: (v: string) => boolean, t
 beforeAll(async () => {
   work = mkdtempSync(join(tmpdir(), 'pp-cam-clip-'));
   y4m = join(work, 'figure.y4m');
-  writeClip(y4m);
+  writeFakeWebcam(y4m, PERF);
   truth = Array.from({ length: TOTAL }, (_, k) => truthOf(k));
   siteUrl = process.env.PP_CAMERA_SITE ?? inject('site').isolated;
 }, 180_000);
@@ -157,7 +108,7 @@ describe('camera panel with the fake webcam', () => {
       // Like a person stepping out of view: capture when the camera shows the empty scene.
       let noise = Infinity;
       for (let attempt = 0; attempt < 3 && noise >= 10; attempt++) {
-        await waitForEmptyScene(page, attempt > 0);
+        await waitForEmptyScene(page, PERF, attempt > 0);
         await page.click('[data-testid="capture-background"]');
         await page.waitForFunction((n) => {
           const d = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset;

@@ -1,0 +1,110 @@
+/**
+ * "Drive a sprite" in the camera panel, end to end: Chromium's fake webcam plays the synthetic
+ * performer swaying sideways while raising both arms; after a recording and its motion graph,
+ * the body images are walked toward a target typed into the form, then toward one clicked on
+ * the stage. Ground truth: the targets themselves — the sprite's centroid (data-sprite-x) must
+ * end within reach of each (a 24th of the picture's width), though the performer never moved
+ * more than 12 % of the width from the middle. How long it takes is not asserted.
+ */
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, expect, inject, it } from 'vitest';
+import type { Performance } from '../../src/camera/figure';
+import { ARTIFACTS, closeSession, openBrowser, type Session } from './browser';
+import { waitForEmptyScene, writeFakeWebcam } from './fakeWebcam';
+
+const PERF: Performance = { width: 640, height: 480, fps: 30, emptyFrames: 45, symmetricFrames: 240, oneArmFrames: 0 };
+const REACH = PERF.width / 24;
+/** Frames recorded: most of one loop of the clip. */
+const RECORDED = 200;
+
+let work = '';
+let s: Session;
+
+beforeAll(async () => {
+  work = mkdtempSync(join(tmpdir(), 'pp-sprite-'));
+  const y4m = join(work, 'sway.y4m');
+  writeFakeWebcam(y4m, PERF);
+  s = await openBrowser({ width: 1280, height: 1000 }, {
+    args: ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${y4m}`],
+  });
+}, 180_000);
+
+afterAll(async () => {
+  if (s) await closeSession(s);
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+const sprite = (page: Page) => page.$eval('[data-testid="sprite-panel"]', (e) => ({ ...(e as HTMLElement).dataset }) as Record<string, string>);
+const camera = (page: Page) => page.$eval('[data-testid="camera-panel"]', (e) => ({ ...(e as HTMLElement).dataset }) as Record<string, string>);
+
+async function walkDone(page: Page): Promise<Record<string, string>> {
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="sprite-panel"]')?.dataset.state === 'done', undefined, { timeout: 90_000, polling: 100 });
+  return sprite(page);
+}
+
+it('walks the recording’s body images to a typed target and to a clicked one', { timeout: 400_000 }, async () => {
+  const { page } = s;
+  await page.goto(inject('site').isolated);
+  await page.fill('[data-testid="countdown"]', '0');
+  await page.click('[data-testid="camera-start"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.state === 'live', undefined, { timeout: 30_000 });
+  let noise = Infinity;
+  for (let attempt = 0; attempt < 3 && noise >= 10; attempt++) {
+    await waitForEmptyScene(page, PERF, attempt > 0);
+    await page.click('[data-testid="capture-background"]');
+    await page.waitForFunction((n) => {
+      const d = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset;
+      return d.background === 'set' && d.backgroundCount === String(n);
+    }, attempt + 1, { timeout: 60_000, polling: 50 });
+    noise = Number((await camera(page)).noise);
+  }
+  await page.waitForFunction((n) => Number(document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.frames) >= n, RECORDED, { timeout: 240_000, polling: 100 });
+  await page.click('[data-testid="camera-stop"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.state === 'idle', undefined, { timeout: 10_000 });
+
+  // No sprite before a motion graph has been read.
+  expect(await page.isVisible('[data-testid="sprite-panel"]')).toBe(false);
+  await page.click('[data-testid="camera-graph"]');
+  await page.waitForFunction(() => /^Ready: \d+ paths/.test(document.querySelector('[data-testid="sprite-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 100 });
+  console.log(`[sprite e2e] ${await page.textContent('[data-testid="sprite-status"]')}`);
+
+  // ---- a target typed into the form: half a picture to the right of the start
+  const typed = PERF.width / 2;
+  await page.fill('[data-testid="sprite-x"]', String(typed));
+  await page.click('[data-testid="sprite-go"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="sprite-panel"]')?.dataset.state === 'walking', undefined, { timeout: 10_000, polling: 20 });
+  let d = await walkDone(page);
+  const status = (await page.textContent('[data-testid="sprite-status"]')) ?? '';
+  console.log(`[sprite e2e] to x = ${typed}: ${status}; ends at ${d.spriteX} px`);
+  expect(status).toMatch(/^reached target in \d+\.\d s \(\d+ paths?\)$/);
+  expect(d.reached).toBe('true');
+  expect(Number(d.targetX)).toBe(typed);
+  expect(Math.abs(Number(d.spriteX) - typed)).toBeLessThanOrEqual(REACH);
+  expect(Number(d.frame)).toBeGreaterThanOrEqual(0);
+  await page.locator('[data-testid="sprite-panel"]').scrollIntoViewIfNeeded();
+  await page.locator('[data-testid="sprite-panel"]').screenshot({ path: join(ARTIFACTS, 'sprite-typed-target.png') });
+
+  // ---- a target clicked on the stage: a sixth of the stage from its left edge (−1 picture width)
+  const canvas = page.locator('[data-testid="sprite-canvas"]');
+  const box = (await canvas.boundingBox())!;
+  await canvas.click({ position: { x: box.width / 6, y: box.height * 0.8 } });
+  d = await walkDone(page);
+  const clicked = Number(d.targetX);
+  console.log(`[sprite e2e] clicked x = ${clicked}: ${await page.textContent('[data-testid="sprite-status"]')}; ends at ${d.spriteX} px`);
+  // A sixth of a stage three pictures wide, centred on the start: one picture width to the left.
+  expect(clicked).toBeCloseTo(-PERF.width, -1);
+  expect(Number(await page.inputValue('[data-testid="sprite-x"]'))).toBeCloseTo(clicked, 0);
+  expect(d.reached).toBe('true');
+  expect(Math.abs(Number(d.spriteX) - clicked)).toBeLessThanOrEqual(REACH);
+  await page.locator('[data-testid="sprite-panel"]').screenshot({ path: join(ARTIFACTS, 'sprite-clicked-target.png') });
+
+  // ---- a bad target is refused by name, and the sprite stays where it is
+  await page.fill('[data-testid="sprite-x"]', 'far');
+  await page.click('[data-testid="sprite-go"]');
+  expect(await page.textContent('[data-testid="sprite-status"]')).toMatch(/target x expects a number/);
+  expect(await page.getAttribute('[data-testid="sprite-x"]', 'aria-invalid')).toBe('true');
+  expect((await sprite(page)).spriteX).toBe(d.spriteX);
+});
