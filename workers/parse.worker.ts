@@ -9,7 +9,7 @@ import { clipFromAmc } from '../src/mocap/clip';
 import { parseBvh } from '../src/mocap/bvh';
 import { InputError } from '../src/mocap/errors';
 import { clipFromSynth, synthesize, SYNTH_MOTIONS } from '../src/mocap/synth';
-import { clipTransfers } from '../src/mocap/parsedClip';
+import { clipTransfers, type ParsedClip } from '../src/mocap/parsedClip';
 import type { ParseReply, ParseRequest } from '../src/mocap/messages';
 import { prepareClip } from '../src/similarity/prepare';
 
@@ -17,17 +17,18 @@ declare const self: DedicatedWorkerGlobalScope;
 
 const post = (m: ParseReply, transfer: Transferable[] = []) => self.postMessage(m, transfer);
 
-/** Parsed skeletons by file identity: many AMCs share one ASF. */
-const skeletons = new Map<string, AsfSkeleton>();
+/** Parsed skeletons by file identity, with the ASF's text (a clip keeps it to write AMC on): many AMCs share one ASF. */
+const skeletons = new Map<string, { sk: AsfSkeleton; text: string }>();
 
-async function skeleton(file: File): Promise<AsfSkeleton> {
+async function skeleton(file: File): Promise<{ sk: AsfSkeleton; text: string }> {
   const key = `${file.name}:${file.size}:${file.lastModified}`;
-  let sk = skeletons.get(key);
-  if (!sk) {
-    sk = parseAsf(await file.text(), file.name);
-    skeletons.set(key, sk);
+  let entry = skeletons.get(key);
+  if (!entry) {
+    const text = await file.text();
+    entry = { sk: parseAsf(text, file.name), text };
+    skeletons.set(key, entry);
   }
-  return sk;
+  return entry;
 }
 
 function progress(id: number, file: string): (fraction: number) => void {
@@ -43,12 +44,12 @@ function progress(id: number, file: string): (fraction: number) => void {
 async function handle(req: ParseRequest): Promise<void> {
   switch (req.type) {
     case 'asf': {
-      const sk = await skeleton(req.file);
+      const { sk } = await skeleton(req.file);
       post({ type: 'skeleton', id: req.id, file: req.file.name, bones: sk.bones.length });
       return;
     }
     case 'amc': {
-      const sk = await skeleton(req.asf);
+      const { sk, text: asfText } = await skeleton(req.asf);
       const report = progress(req.id, req.amc.name);
       const parser = new AmcParser(sk, req.amc.name, req.amc.size);
       const reader = req.amc.stream().pipeThrough(new TextDecoderStream()).getReader();
@@ -65,7 +66,7 @@ async function handle(req: ParseRequest): Promise<void> {
       const motion = parser.finish();
       const clip = clipFromAmc(sk, motion, req.amc.name);
       report(0.92);
-      const parsed = prepareClip(clip, 'amc', req.amc.name, [req.asf.name, req.amc.name]);
+      const parsed: ParsedClip = { ...prepareClip(clip, 'amc', req.amc.name, [req.asf.name, req.amc.name]), asf: { name: req.asf.name, text: asfText } };
       post({ type: 'clip', id: req.id, clip: parsed }, clipTransfers(parsed));
       return;
     }

@@ -18,6 +18,7 @@ import {
   buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, pathSequence, recordingInChunks, steeringReport, synthesisSource,
   writeAmc, writeBvh, type PathEntry, type SynthesisModel, type SynthesisRecording,
 } from '../synthesis/index';
+import type { MotionAnalysis } from '../graph/index';
 import type { PageClip, ParsedClip } from './clipData';
 import type { GraphResult } from './graphJob';
 import { currentClip, type AppStore } from './store';
@@ -87,6 +88,8 @@ export interface DriveOutcome {
   paths: PathEntry[];
   /** P (n × n, row-major) where the figure would choose next at the end, and the row of the path it ended on. */
   transitions: { n: number; P: Float64Array; row: number };
+  /** The source's motion graph the walk was made on (its paths are the racemised graph's). */
+  analysis: MotionAnalysis;
 }
 
 export interface DriveState {
@@ -104,6 +107,11 @@ const CHUNK = 120;
 
 const yieldToPage = () => new Promise<void>((r) => setTimeout(r, 0));
 
+/** The ASF a clip's AMC was read with (a synthesised motion's generated one), or null (a BVH). */
+export function sourceAsf(c: PageClip): { name: string; text: string } | null {
+  return c.synth ? { name: `${c.synth.name}.asf`, text: c.synth.asf } : c.asf ?? null;
+}
+
 export class DriveJob {
   state: DriveState = { phase: 'idle', text: 'Drive: open a clip', steering: null, last: null };
   /** The last graph result of each clip, so a clip can be driven while another is shown. */
@@ -112,6 +120,8 @@ export class DriveJob {
   private readonly sources = new WeakMap<PageClip, PageClip>();
   private readonly models = new WeakMap<GraphResult, SynthesisModel>();
   private run_ = 0;
+  /** Stop was pressed during the run under way: it ends at the next frame and keeps what it walked. */
+  private stopping = false;
 
   constructor(
     private readonly store: AppStore,
@@ -152,11 +162,10 @@ export class DriveJob {
     this.set({ phase: 'error', text: `Drive: ${err instanceof InputError ? err.problem : err instanceof Error ? err.message : String(err)}` });
   }
 
-  /** Stops a drive under way (nothing is added). */
+  /** Stops a drive under way: the walk so far is added (and can be exported); nothing when it had not begun. */
   stop(): void {
     if (this.state.phase !== 'running') return;
-    this.run_++;
-    this.set({ phase: 'stopped', text: 'Drive: stopped (nothing added)' });
+    this.stopping = true;
   }
 
   private model(r: GraphResult): SynthesisModel {
@@ -172,12 +181,14 @@ export class DriveJob {
   /** Walks the source clip's graph with `s`, adds the motion as a clip and shows it; null when it cannot (the state says why). */
   async run(s: DriveSettings): Promise<DriveOutcome | null> {
     const id = ++this.run_;
+    this.stopping = false;
     const source = this.sourceClip();
     const result = source ? this.results.get(source) : undefined;
     if (!source || !result) { this.set({ ...this.readiness(), phase: 'waiting' }); return null; }
     this.set({ phase: 'running', text: `Drive: building the paths of ${source.name}…`, steering: null });
     await yieldToPage();
     if (id !== this.run_) return null;
+    if (this.stopping) { this.set({ phase: 'stopped', text: 'Drive: stopped (nothing walked yet)' }); return null; }
     try {
       const model = this.model(result);
       const steering = steeringReport(model, s.maxTurnDeg, s.seconds);
@@ -186,7 +197,7 @@ export class DriveJob {
       c.reset([0, 0], 0, s.seed);
       if (!s.random) c.setTarget(s.target[0], s.target[1]);
       const cannot = steering.canSteer ? null : steering.message;
-      const steps = recordingInChunks(c, { seconds: s.seconds, stopWhenReached: !s.random }, CHUNK);
+      const steps = recordingInChunks(c, { seconds: s.seconds, stopWhenReached: !s.random, stop: () => this.stopping }, CHUNK);
       let r = steps.next();
       while (!r.done) {
         this.set({ text: `Drive: walking… ${(c.time_s).toFixed(1)} s, ${c.status().text}`, steering: cannot });
@@ -197,17 +208,26 @@ export class DriveJob {
       const recording = r.value;
       const trail = c.trail();
       const root: [number, number] = [trail[trail.length - 2] ?? 0, trail[trail.length - 1] ?? 0];
-      const name = drivenName(source.name, s);
-      const parsed = prepareClip({ ...recording.clip, name }, recording.clip.source, name, [],
-        [`synthesized on the motion graph of ${source.name}: ${recording.played.length} paths`]);
+      const stopped = this.stopping;
+      const name = `${drivenName(source.name, s)}${stopped ? ' (stopped)' : ''}`;
+      const asf = sourceAsf(source);
+      const parsed = {
+        ...prepareClip({ ...recording.clip, name }, recording.clip.source, name, [],
+          [`synthesized on the motion graph of ${source.name}: ${recording.played.length} paths`]),
+        // The walk is on the source's skeleton: its ASF goes with it.
+        ...(asf && recording.clip.source === 'amc' ? { asf } : {}),
+      };
       const clip = this.addClip(parsed, true);
       this.sources.set(clip, source);
       const outcome: DriveOutcome = {
         source, settings: s, model, recording, clip, root, reached: recording.status.reached, paths: pathSequence(model, recording.played),
         transitions: { ...c.transitionMatrix(), row: c.currentPath()?.path.index ?? -1 },
+        analysis: result.analysis,
       };
-      const text = s.random ? `random walk: ${c.time_s.toFixed(1)} s (${recording.played.length} paths)` : recording.status.text;
-      this.set({ phase: 'done', text: cannot ? `${text}; ${cannot}` : text, steering: cannot, last: outcome });
+      const walked = `${c.time_s.toFixed(1)} s (${recording.played.length} path${recording.played.length === 1 ? '' : 's'})`;
+      const text = stopped ? `stopped after ${walked}, ${recording.status.text}; the walk so far is added`
+        : s.random ? `random walk: ${walked}` : recording.status.text;
+      this.set({ phase: stopped ? 'stopped' : 'done', text: cannot ? `${text}; ${cannot}` : text, steering: cannot, last: outcome });
       return outcome;
     } catch (err) {
       if (id === this.run_) this.set({ phase: 'error', text: `Drive: ${err instanceof Error ? err.message : String(err)}` });
@@ -219,7 +239,7 @@ export class DriveJob {
   canExport(kind: DriveExportKind): boolean {
     const o = this.state.last;
     if (!o) return false;
-    return kind === 'amc' || kind === 'asf' ? o.source.synth !== undefined && o.recording.clip.source === 'amc' : true;
+    return kind === 'amc' || kind === 'asf' ? sourceAsf(o.source) !== null && o.recording.clip.source === 'amc' : true;
   }
 
   /** The file of an export of the last drive, or null. */
@@ -228,8 +248,8 @@ export class DriveJob {
     if (!o || !this.canExport(kind)) return null;
     const base = o.clip.name.replace(/[^\w.-]+/g, '_').replace(/^_+|_+$/g, '');
     switch (kind) {
-      case 'asf': return { name: `${o.source.synth!.name}.asf`, mime: 'text/plain', text: o.source.synth!.asf };
-      case 'amc': return { name: `${base}.amc`, mime: 'text/plain', text: writeAmc(o.recording.clip, parseAsf(o.source.synth!.asf, `${o.source.synth!.name}.asf`)) };
+      case 'asf': { const a = sourceAsf(o.source)!; return { name: a.name, mime: 'text/plain', text: a.text }; }
+      case 'amc': { const a = sourceAsf(o.source)!; return { name: `${base}.amc`, mime: 'text/plain', text: writeAmc(o.recording.clip, parseAsf(a.text, a.name)) }; }
       case 'bvh': return { name: `${base}.bvh`, mime: 'text/plain', text: writeBvh(o.recording.clip) };
       case 'paths-json': return { name: `${base}-paths.json`, mime: 'application/json', text: JSON.stringify({ paths: o.paths }, null, 2) + '\n' };
     }

@@ -45,6 +45,8 @@ export interface ParsedClip {
   /** Remarks for the status line (trimmed rest pose, missing joints, pairing). */
   notes: string[];
   synth?: SynthInfo;
+  /** The ASF the AMC was read with (its file name and text; a few kB), so what is made of the clip can be written as AMC on it. */
+  asf?: { name: string; text: string };
 }
 
 /** The buffers of a parsed clip, for postMessage's transfer list. */

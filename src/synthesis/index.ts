@@ -22,7 +22,7 @@ export {
 } from './markov';
 export { DEFAULT_PLAY, PathPlayer, type BlendMethod, type PlayOptions, type SynthesisFrame } from './player';
 export { createSynthesisController, reachedText, type ControllerOptions, type PlayedPath, type SynthesisController, type SynthesisStatus } from './controller';
-export { pathSequence, recordingInChunks, recordSynthesis, type PathEntry, type RecordOptions, type SynthesisRecording } from './record';
+export { pathSequence, playedAt, recordingInChunks, recordSynthesis, type PathEntry, type RecordOptions, type SynthesisRecording } from './record';
 export { footSkate, frameJumps, maxTransitionJumpDeg, pathSteps, SKATE, sourceMaxJumpDeg, type SkateOptions } from './measures';
 export { footJoints, floorHeight, footholds, lowestJoint } from './feet';
 export { seededRandom, drawIndex, type Random } from './random';

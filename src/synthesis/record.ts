@@ -20,6 +20,8 @@ export interface RecordOptions {
   seconds: number;
   /** Stop once the target is reached (at the end of the path it is reached on). */
   stopWhenReached: boolean;
+  /** Asked before every frame: true ends the recording there (a page's Stop keeps the walk so far). */
+  stop?: () => boolean;
 }
 
 export function recordSynthesis(c: SynthesisController, options: Partial<RecordOptions> = {}): SynthesisRecording {
@@ -45,6 +47,7 @@ export function* recordingInChunks(c: SynthesisController, options: Partial<Reco
   let n = 0;
   let reached = false;
   while (n < maxFrames) {
+    if (n > 0 && o.stop?.()) break;
     const fr = c.step();
     if (n * nj * 4 + nj * 4 > rotations.length) {
       const r = new Float64Array(rotations.length * 2); r.set(rotations); rotations = r;
@@ -89,4 +92,16 @@ export function pathSequence(model: SynthesisModel, played: readonly PlayedPath[
     edge: p.edge, fromState: names.get(p.from) ?? p.from, toState: names.get(p.to) ?? p.to,
     frames: [fileFrame(p.frames[0]!), fileFrame(p.frames[p.frames.length - 1]!)], backward: p.backward, mirrored: p.mirrored,
   }));
+}
+
+/** The path played at frame `frame` of a recording (the last one started by then) and the frame within it; null before the first. */
+export function playedAt(played: readonly PlayedPath[], frame: number): { played: number; path: PlayedPath; pathFrame: number } | null {
+  let lo = 0, hi = played.length - 1, k = -1;
+  while (lo <= hi) {
+    const mid = (lo + hi) >> 1;
+    if (played[mid]!.startFrame <= frame) { k = mid; lo = mid + 1; } else hi = mid - 1;
+  }
+  if (k < 0) return null;
+  const path = played[k]!;
+  return { played: k, path, pathFrame: Math.min(frame - path.startFrame, path.path.frames.length - 1) };
 }

@@ -6,10 +6,12 @@
  * target (the walk's root trail is the figure's own). The walk itself is src/app/drive.ts's.
  */
 import type { DriveExportKind, DriveJob, DriveState } from '../app/drive';
-import { DEFAULT_DRIVE, readDriveSettings } from '../app/drive';
+import { DEFAULT_DRIVE, readDriveSettings, type DriveOutcome } from '../app/drive';
 import type { AppStore } from '../app/store';
+import { playedAt } from '../synthesis/record';
 import { downloadBlob } from './download';
 import type { StickFigure } from './figure';
+import { mountGraphView } from './graphView';
 import { mountTransitionMap } from './transitionMap';
 
 const EXPORTS: { kind: DriveExportKind; label: string; title: string }[] = [
@@ -24,8 +26,8 @@ export interface DrivePanel {
   show(s: DriveState): void;
 }
 
-/** `figure`: where the target is marked while the walk toward it is shown. */
-export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: AppStore, figure: Pick<StickFigure, 'setMarker'>): DrivePanel {
+/** `figure`: where the target is marked while the walk toward it is shown, and where a click on the floor sets one. */
+export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: AppStore, figure: Pick<StickFigure, 'setMarker' | 'onFloorPick'>): DrivePanel {
   const d = DEFAULT_DRIVE;
   container.innerHTML = `
     <h2 class="panel-title" id="drive-title">Drive <span class="muted">(walk the figure on the motion graph)</span></h2>
@@ -40,7 +42,7 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: Ap
       <button type="button" data-testid="synth-stop" disabled>Stop</button>
     </form>
     <p class="drive-status" data-testid="synth-status" role="status" aria-live="polite"></p>
-    <div class="drive-p"></div>
+    <div class="drive-views"><div class="drive-p"></div><div class="drive-graph" hidden title="The source’s motion graph (racemised): the path being played is lit"></div></div>
     <p class="drive-exports">Download: ${EXPORTS.map((e) => `<button type="button" data-drive-export="${e.kind}" data-testid="synth-export-${e.kind}" title="${e.title}" disabled>${e.label}</button>`).join(' ')}</p>`;
   const form = container.querySelector<HTMLFormElement>('form')!;
   const field = (name: string) => form.elements.namedItem(name) as HTMLInputElement;
@@ -49,6 +51,30 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: Ap
   const stop = container.querySelector<HTMLButtonElement>('[data-testid="synth-stop"]')!;
   const pMap = mountTransitionMap(container.querySelector<HTMLElement>('.drive-p')!);
   const exportButtons = [...container.querySelectorAll<HTMLButtonElement>('[data-drive-export]')];
+  const graphHost = container.querySelector<HTMLElement>('.drive-graph')!;
+  const graphView = mountGraphView(graphHost, { drawingOnly: 'synth-graph', svgButton: false });
+  graphView.setRacemic(true);
+  let graphOf: DriveOutcome | null = null;
+
+  /**
+   * While the walk's clip is shown, the path under the time cursor is lit on the source's graph
+   * and its row marked on P (the panel carries it as data-current-path, the model's index, and
+   * data-current-edge, the lit state or path); otherwise P marks the row of the path played last.
+   */
+  const follow = () => {
+    const o = job.state.last;
+    if (o !== graphOf) {
+      graphOf = o;
+      graphView.setAnalysis(o?.analysis ?? null);
+      graphHost.hidden = !o;
+    }
+    const at = o && store.state.currentId === o.clip.id ? playedAt(o.recording.played, store.state.cursor) : null;
+    const lit = at ? at.path.path.edgeId ?? at.path.path.from : null;
+    graphView.setLit(lit ?? '');
+    pMap.draw(o ? { ...o.transitions, row: at ? at.path.path.index : o.transitions.row } : null);
+    if (at) { container.dataset.currentPath = String(at.path.path.index); container.dataset.currentEdge = lit!; } else { delete container.dataset.currentPath; delete container.dataset.currentEdge; }
+  };
+  store.subscribe((st, prev) => { if (st.cursor !== prev.cursor || st.currentId !== prev.currentId) follow(); });
 
   const mark = () => {
     const o = job.state.last;
@@ -69,7 +95,7 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: Ap
       container.dataset.reached = String(o.reached);
       container.dataset.clip = o.clip.name;
     }
-    pMap.draw(o?.transitions ?? null);
+    follow();
     for (const b of exportButtons) b.disabled = running || !job.canExport(b.dataset.driveExport as DriveExportKind);
     mark();
   };
@@ -94,6 +120,14 @@ export function mountDrivePanel(container: HTMLElement, job: DriveJob, store: Ap
     void job.run(settings);
   });
   stop.addEventListener('click', () => job.stop());
+  // A click on the figure's floor sets the target there and goes (unless a walk is under way).
+  figure.onFloorPick((x, z) => {
+    if (job.state.phase === 'running') return;
+    field('x').value = x.toFixed(2);
+    field('z').value = z.toFixed(2);
+    field('random').checked = false;
+    form.requestSubmit();
+  });
   for (const b of exportButtons) {
     b.addEventListener('click', () => {
       const f = job.exportFile(b.dataset.driveExport as DriveExportKind);

@@ -17,6 +17,7 @@ import {
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { PageClip } from '../app/clipData';
 import { overviewTrail, trailWindow } from '../mocap/rootTrail';
+import { CLICK_SLOP_PX, floorPointAt } from './floorPick';
 import { registerProbe } from './inspect';
 
 export interface FigureOptions {
@@ -39,6 +40,8 @@ export interface StickFigure {
   setOptions(o: Partial<FigureOptions>): void;
   /** A target marked on the floor (x, z; metres), or null; the container carries it as `data-marker`. */
   setMarker(point: readonly [number, number] | null): void;
+  /** Called with the floor point (x, z; metres) under a click (a press that did not orbit), or null: none. */
+  onFloorPick(handler: ((x: number, z: number) => void) | null): void;
   /** Frames rendered so far (for measuring playback). */
   readonly renders: number;
   destroy(): void;
@@ -139,7 +142,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
   if (renderer) {
     renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     root.appendChild(renderer.domElement);
-    renderer.domElement.setAttribute('aria-label', 'Stick figure: drag to orbit, wheel to zoom');
+    renderer.domElement.setAttribute('aria-label', 'Stick figure: drag to orbit, wheel to zoom, click the floor to send the figure there (Drive)');
     renderer.domElement.tabIndex = -1;
   }
   controls?.target.set(0, 0.9, 0);
@@ -478,6 +481,19 @@ export function mountFigure(container: HTMLElement): StickFigure {
   const resize = new ResizeObserver(() => requestRender());
   resize.observe(root);
 
+  // A click on the floor (a press released where it started; a drag orbits) picks a point.
+  let floorPick: ((x: number, z: number) => void) | null = null;
+  let pressed: { x: number; y: number } | null = null;
+  renderer?.domElement.addEventListener('pointerdown', (e) => { pressed = e.button === 0 ? { x: e.clientX, y: e.clientY } : null; });
+  renderer?.domElement.addEventListener('pointerup', (e) => {
+    const p = pressed;
+    pressed = null;
+    if (!p || !floorPick || Math.hypot(e.clientX - p.x, e.clientY - p.y) > CLICK_SLOP_PX) return;
+    const r = renderer!.domElement.getBoundingClientRect();
+    const hit = floorPointAt(camera, ((e.clientX - r.left) / r.width) * 2 - 1, 1 - ((e.clientY - r.top) / r.height) * 2);
+    if (hit) floorPick(hit[0], hit[1]);
+  });
+
   /** Joint centres of a drawn skeleton, from its instance matrices (null when hidden). */
   const probeMatrix = new Matrix4();
   function drawnJoints(s: Skeleton3D | null): number[][] | null {
@@ -523,6 +539,7 @@ export function mountFigure(container: HTMLElement): StickFigure {
       root.dataset.marker = `${point[0]},${point[1]}`;
       requestRender();
     },
+    onFloorPick(handler) { floorPick = handler; },
     get renders() { return renders; },
     destroy() {
       resize.disconnect();

@@ -41,6 +41,11 @@ export interface GraphViewOptions {
   thresholds?: GraphThresholds;
   /** Show the panel's own SVG button (default true; off when the page has its own exports). */
   svgButton?: boolean;
+  /**
+   * The drawing alone (no title, racemise box or thresholds) under this test id instead of the
+   * page's graph view's ids: a second, smaller view of a graph elsewhere on the page.
+   */
+  drawingOnly?: string;
 }
 
 export interface GraphView {
@@ -49,6 +54,8 @@ export interface GraphView {
   setRacemic(on: boolean): void;
   /** The time cursor (1-based file frame): the state or path it is in is marked. */
   setCursor(frame: number | null): void;
+  /** A state or path marked by its id (the racemised graph's, when shown racemised) instead of by the cursor ('' marks none); null: the cursor's again. */
+  setLit(id: string | null): void;
   setThresholds(t: GraphThresholds): void;
   /** A standalone SVG document of the drawing (styles inlined). */
   toSVG(): string;
@@ -112,13 +119,17 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       <label title="States closer than this are one node of the graph">cluster <input type="number" name="clusterTolerance" min="1" max="60" step="0.5">°</label>
     </form>`;
   host.appendChild(root);
+  if (opts.drawingOnly) {
+    for (const el of root.querySelectorAll<HTMLElement>('.mg-head, .mg-controls')) el.hidden = true;
+    for (const el of root.querySelectorAll('[data-testid]')) el.removeAttribute('data-testid');
+  }
   const svgSel = select(root).append('svg')
     .attr('class', 'mg-svg')
     .attr('viewBox', `0 0 ${W} ${H}`)
     // A group, not an image: its states and paths are buttons (an image's content is presentational).
     .attr('role', 'group')
     .attr('aria-label', 'Motion graph in the composite basis')
-    .attr('data-testid', 'graph-svg-drawing');
+    .attr('data-testid', opts.drawingOnly ?? 'graph-svg-drawing');
   const svg = svgSel.node()!;
   svgSel.append('style').text(SVG_CSS);
   const defs = svgSel.append('defs');
@@ -152,12 +163,13 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
   const empty = svgSel.append('text').attr('class', 'mg-empty').attr('x', W / 2).attr('y', H / 2).text('No clip analysed yet');
 
   const classEl = root.querySelector<HTMLElement>('.mg-class')!;
-  const racemicBox = root.querySelector<HTMLInputElement>('[data-testid="graph-racemic"]')!;
+  const racemicBox = root.querySelector<HTMLInputElement>('.mg-head input[type="checkbox"]')!;
   const form = root.querySelector<HTMLFormElement>('form')!;
   let analysis: MotionAnalysis | null = null;
   let racemic = false;
   let thresholds: GraphThresholds = { ...(opts.thresholds ?? DEFAULT_THRESHOLDS) };
   let cursorFrame: number | null = null;
+  let litId: string | null = null;
 
   const emit = (type: string, detail: unknown) => host.dispatchEvent(new CustomEvent(type, { detail, bubbles: true }));
   const hover = (f: GraphFrames | null) => { opts.onHover?.(f); emit('graph-hover', f); };
@@ -182,7 +194,7 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
   });
   form.addEventListener('submit', (ev) => ev.preventDefault());
   racemicBox.addEventListener('change', () => { racemic = racemicBox.checked; draw(); });
-  const svgButton = root.querySelector<HTMLButtonElement>('[data-testid="graph-svg"]')!;
+  const svgButton = root.querySelector<HTMLButtonElement>('.mg-head button')!;
   if (opts.svgButton === false) svgButton.remove();
   svgButton.addEventListener('click', () => downloadBlob(new Blob([toSVG()], { type: 'image/svg+xml' }), 'motion-graph.svg'));
 
@@ -217,8 +229,8 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       const grp = edgeLayer.append('g')
         .attr('class', `mg-edge${e.inferred ? ' inferred' : ''}${e.symmetric ? ' symmetric' : ''}`)
         .attr('data-id', e.id)
-        .attr('data-testid', `graph-edge-${e.id}`)
-        .attr('tabindex', 0)
+        .attr('data-testid', opts.drawingOnly ? null : `graph-edge-${e.id}`)
+        .attr('tabindex', opts.drawingOnly ? -1 : 0)
         .attr('role', 'button')
         .attr('aria-label', `path ${plainName(e.name)}${e.reversible ? ', reversible' : ''}, ${e.spans.length} traversal${e.spans.length === 1 ? '' : 's'}`)
         .attr('data-score', e.score)
@@ -235,9 +247,9 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
       const grp = nodeLayer.append('g')
         .attr('class', `mg-node${p.symmetric ? ' symmetric' : ''}${p.inferred ? ' inferred' : ''}`)
         .attr('data-id', p.id)
-        .attr('data-testid', `graph-node-${p.id}`)
+        .attr('data-testid', opts.drawingOnly ? null : `graph-node-${p.id}`)
         .attr('transform', `translate(${x.toFixed(1)},${y.toFixed(1)})`)
-        .attr('tabindex', 0)
+        .attr('tabindex', opts.drawingOnly ? -1 : 0)
         .attr('role', 'button')
         .attr('aria-label', `state ${plainName(p.name)}${p.symmetric ? ', symmetric' : ''}, ${p.frames.length} visit${p.frames.length === 1 ? '' : 's'}`)
         .attr('data-score', p.score)
@@ -260,6 +272,7 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
   function markCursor(): void {
     const g = shown();
     svgSel.selectAll('.mg-cursor').classed('mg-cursor', false);
+    if (litId !== null) { svgSel.selectAll(`[data-id="${CSS.escape(litId)}"]`).classed('mg-cursor', true); return; }
     if (!g || cursorFrame === null) return;
     const f = cursorFrame;
     const node = g.nodes.find((n) => !n.inferred && n.dwell.some(([a, b]) => f >= a - 1 && f <= b + 1));
@@ -283,6 +296,7 @@ export function mountGraphView(host: HTMLElement, opts: GraphViewOptions = {}): 
     setAnalysis(a) { analysis = a; draw(); },
     setRacemic(on) { racemic = on; racemicBox.checked = on; draw(); },
     setCursor(frame) { cursorFrame = frame; markCursor(); },
+    setLit(id) { litId = id; markCursor(); },
     setThresholds(t) { thresholds = { ...t }; showThresholds(); },
     toSVG,
     shownGraph: shown,

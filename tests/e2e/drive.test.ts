@@ -89,11 +89,55 @@ it('walks the figure to a target 3 m away typed into the form, as the command li
   expect(pMap.n).toBeGreaterThan(1);
   expect(pMap.row).toBeGreaterThanOrEqual(0);
   expect(pMap.row).toBeLessThan(pMap.n);
+  // Following playback: at the walk's first frame the first path played is lit on the source's
+  // graph and its row marked on P; at the last, the last path's (the exported sequence is the truth).
+  const lit = () => page.evaluate(() => {
+    const p = document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset;
+    const el = document.querySelectorAll('[data-testid="synth-graph"] .mg-cursor');
+    return { path: p.currentPath, edge: p.currentEdge, count: el.length, ids: [...el].map((e) => e.getAttribute('data-id')), title: el[0]?.querySelector('title')?.textContent ?? '', row: document.querySelector<HTMLElement>('[data-testid="synth-p"]')!.dataset.row };
+  });
+  await page.click('button[data-act="first"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.currentPath !== undefined, undefined, { polling: 50, timeout: 10_000 });
+  const first = await lit();
+  expect(first.count).toBe(1);
+  expect(first.ids).toEqual([first.edge]);
+  expect(first.row).toBe(first.path);
+  if (r.paths[0]!.edge) expect(first.title.startsWith(`${r.paths[0]!.edge} (`)).toBe(true);
   // The figure at the walk's last frame, standing by the marked target.
   await page.click('button[data-act="last"]');
   await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="figure"]')!.dataset.frame !== '0', undefined, { polling: 50 });
+  const last = await lit();
+  expect(last.count).toBe(1);
+  expect(last.row).toBe(last.path);
+  if (r.paths.at(-1)!.edge) expect(last.title.startsWith(`${r.paths.at(-1)!.edge} (`)).toBe(true);
   await page.locator('[data-testid="figure"]').scrollIntoViewIfNeeded();
   await shot(page, 'drive');
+});
+
+it('a click on the figure’s floor sets the target there, and the figure walks toward it', async () => {
+  const { page } = s;
+  const canvas = page.locator('[data-testid="figure"] canvas');
+  await canvas.scrollIntoViewIfNeeded();
+  const box = (await canvas.boundingBox())!;
+  const before = (await panel(page)).clip;
+  // Low in the picture: the floor in front of the figure (the camera looks down on it).
+  await canvas.click({ position: { x: box.width * 0.3, y: box.height * 0.85 } });
+  await page.waitForFunction((c) => {
+    const d = document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset;
+    return d.state === 'done' && d.clip !== c;
+  }, before, { timeout: 120_000, polling: 100 });
+  const target: [number, number] = [Number(await page.inputValue('[data-testid="synth-x"]')), Number(await page.inputValue('[data-testid="synth-z"]'))];
+  expect(target.every(Number.isFinite)).toBe(true);
+  expect(target).not.toEqual(TARGET);
+  const d = await panel(page);
+  console.log(`[drive e2e] clicked the floor at (${target.join(', ')}): ${await driveStatus(page)}`);
+  expect(d.clip).toBe(`walking-turns → (${target[0].toFixed(1)}, ${target[1].toFixed(1)})`);
+  expect(await page.getAttribute('[data-testid="figure"]', 'data-marker')).toBe(`${target[0]},${target[1]}`);
+  const left = Math.hypot(Number(d.rootX) - target[0], Number(d.rootZ) - target[1]);
+  // It walked toward the point from the origin it starts at; when it says it arrived, it did.
+  expect(left).toBeLessThan(Math.hypot(...target));
+  if (d.reached === 'true') expect(left).toBeLessThanOrEqual(0.5);
+  await shot(page, 'drive-floor-click');
 });
 
 it('refuses a target that is not a number, with a clear message, and loses nothing', async () => {

@@ -15,7 +15,10 @@ import { createAppStore, showClipPatch } from '../../src/app/store';
 import { runSynthesize } from '../../src/cli/synthesize';
 import { ANALYSIS_FPS, analyzeMotion, DEFAULT_THRESHOLDS } from '../../src/graph/index';
 import { analysisInput } from '../../src/graph/input';
+import { parseAmc } from '../../src/mocap/amc';
+import { parseAsf } from '../../src/mocap/asf';
 import { parseBvh } from '../../src/mocap/bvh';
+import { clipFromAmc } from '../../src/mocap/clip';
 import { InputError } from '../../src/mocap/errors';
 import { bodyState, selectFrames } from '../../src/mocap/state';
 import { clipFromSynth, synthesize } from '../../src/mocap/synth';
@@ -131,7 +134,7 @@ describe('driving the store’s clip', () => {
     expect(job.exportFile('amc')!.text).toMatch(/:FULLY-SPECIFIED/);
   });
 
-  it('walks at random for the whole time, and a stopped walk adds nothing', async () => {
+  it('walks at random for the whole time; stopped before it walks, it adds nothing', async () => {
     const store = createAppStore();
     store.set({ clips: [source], ...showClipPatch(store.state, source.id), graph: { ...store.state.graph, phase: 'done', result } });
     const added: string[] = [];
@@ -140,7 +143,7 @@ describe('driving the store’s clip', () => {
     const pending = job.run(random);
     job.stop();
     expect(await pending).toBeNull();
-    expect(job.state.text).toBe('Drive: stopped (nothing added)');
+    expect(job.state.text).toBe('Drive: stopped (nothing walked yet)');
     expect(added).toEqual([]);
     const o = (await job.run(random))!;
     expect(added).toEqual(['walking-turns → random walk (seed 4)']);
@@ -148,5 +151,62 @@ describe('driving the store’s clip', () => {
     expect(o.recording.clip.nFrames).toBe(Math.floor(30 * source.fps) + 1);
     expect(job.state.text).toBe(`random walk: 30.0 s (${o.recording.played.length} paths)`);
     expect(Math.hypot(...o.root)).toBeGreaterThan(0.5);
+  });
+
+  it('stopped while it walks, it keeps the walk so far: added as a clip, the same frames a full walk begins with, exportable', async () => {
+    const store = createAppStore();
+    store.set({ clips: [source], ...showClipPatch(store.state, source.id), graph: { ...store.state.graph, phase: 'done', result } });
+    const added: ParsedClip[] = [];
+    // Stop is pressed once the walk is under way (a few chunks in), as a user would.
+    const job: DriveJob = new DriveJob(store, (p) => { added.push(p); return { ...p, id: `clip${added.length + 1}` }; }, (st) => {
+      if (st.phase === 'running' && /walking… ([2-9]|\d\d)\.\d s/.test(st.text)) job.stop();
+    });
+    const random = readDriveSettings({ ...fields, seed: '4' }, true);
+    const o = (await job.run(random))!;
+    expect(job.state.phase).toBe('stopped');
+    expect(job.state.text).toMatch(/^stopped after \d+\.\d s \(\d+ paths?\), random walk; the walk so far is added$/);
+    const n = o.recording.clip.nFrames;
+    expect(n).toBeGreaterThanOrEqual(2 * source.fps);
+    expect(n).toBeLessThan(30 * source.fps);
+    expect(added.map((p) => p.name)).toEqual(['walking-turns → random walk (seed 4) (stopped)']);
+    // What it kept is what the whole walk played first.
+    const model = buildSynthesisModel(synthesisSource(source.clip), result.analysis.graph);
+    const c = createSynthesisController(model, { seed: 4, mode: 'random' });
+    c.reset([0, 0], 0, 4);
+    const whole = recordSynthesis(c, { seconds: 30, stopWhenReached: false });
+    expect(o.recording.clip.rotations).toEqual(whole.clip.rotations.subarray(0, o.recording.clip.rotations.length));
+    expect(parseBvh(job.exportFile('bvh')!.text, 'stopped.bvh').clip.nFrames).toBe(n);
+  });
+
+  it('an ASF/AMC clip keeps its ASF: the walk is written as AMC on it, and read back by the project’s parser its Ψ is the played frames’ to 1e-6', async () => {
+    // The clip as the parse worker reads two files: the ASF's text kept with it.
+    const sk = parseAsf(synth.asf, 'turns.asf');
+    const read = prepareClip(clipFromAmc(sk, parseAmc(synth.amc, sk, 'turns.amc'), 'turns.amc'), 'amc', 'turns.amc', ['turns.asf', 'turns.amc']);
+    const files: PageClip = { ...read, asf: { name: 'turns.asf', text: synth.asf }, id: 'clipA' };
+    const store = createAppStore();
+    store.set({ clips: [files], ...showClipPatch(store.state, files.id), graph: { ...store.state.graph, phase: 'done', result: graphResult(files) } });
+    const added: ParsedClip[] = [];
+    const job = new DriveJob(store, (p) => { added.push(p); return { ...p, id: `clip${added.length + 1}` }; });
+    const o = (await job.run(readDriveSettings({ ...fields, x: '1.5', z: '2' }, false)))!;
+    expect(o.reached).toBe(true);
+    expect(job.canExport('amc')).toBe(true);
+    expect(job.exportFile('asf')).toEqual({ name: 'turns.asf', mime: 'text/plain', text: synth.asf });
+    const back = clipFromAmc(sk, parseAmc(job.exportFile('amc')!.text, sk, 'walk.amc'), 'walk');
+    expect(back.nFrames).toBe(o.recording.clip.nFrames);
+    const played = bodyState(o.recording.clip).psi;
+    const again = bodyState(back).psi;
+    let worst = 0;
+    for (let k = 0; k < played.length; k++) worst = Math.max(worst, Math.abs(played[k]! - again[k]!));
+    expect(worst).toBeLessThan(1e-6);
+    // The walk's clip carries the skeleton too; a BVH source has none to write AMC on.
+    expect(added[0]!.asf).toEqual(files.asf);
+    const bvh = parseBvh(job.exportFile('bvh')!.text, 'walk.bvh').clip;
+    const fromBvh: PageClip = { ...prepareClip(bvh, 'bvh', 'walk.bvh', ['walk.bvh']), id: 'clipB' };
+    store.set({ clips: [files, fromBvh], ...showClipPatch(store.state, fromBvh.id), graph: { ...store.state.graph, phase: 'done', result: graphResult(fromBvh) } });
+    const ob = await job.run(readDriveSettings({ ...fields, x: '1', z: '1' }, false));
+    expect(ob).not.toBeNull();
+    expect(job.canExport('amc')).toBe(false);
+    expect(job.exportFile('amc')).toBeNull();
+    expect(job.exportFile('bvh')).not.toBeNull();
   });
 });
