@@ -23,7 +23,7 @@ export {
 export { DEFAULT_PLAY, PathPlayer, type BlendMethod, type PlayOptions, type SynthesisFrame } from './player';
 export { createSynthesisController, reachedText, type ControllerOptions, type PlayedPath, type SynthesisController, type SynthesisStatus } from './controller';
 export { pathSequence, playedAt, recordingInChunks, recordSynthesis, type PathEntry, type RecordOptions, type SynthesisRecording } from './record';
-export { footSkate, frameJumps, maxTransitionJumpDeg, pathSteps, SKATE, sourceMaxJumpDeg, type SkateOptions } from './measures';
+export { footSkate, frameJumps, maxTransitionJumpDeg, pathSteps, playedSteps, SKATE, sourceMaxJumpDeg, type SkateOptions } from './measures';
 export { footJoints, floorHeight, footholds, lowestJoint } from './feet';
 export { seededRandom, drawIndex, type Random } from './random';
 export { writeAmc } from './amcWriter';

@@ -50,6 +50,20 @@ export function pathSteps(model: SynthesisModel): number[] {
   return [...steps].sort((x, y) => x - y);
 }
 
+/**
+ * The recording's own steps that a walk played, in playing order (frame f: the step from f − 1;
+ * a backward play steps the same frames): foot skating measured over these in the recording is
+ * what replaying that material skates by itself, before anything the synthesis adds.
+ */
+export function playedSteps(played: readonly { path: { frames: Int32Array } }[]): number[] {
+  const steps: number[] = [];
+  for (const { path } of played) {
+    const fr = path.frames;
+    for (let i = 1; i < fr.length; i++) steps.push(Math.max(fr[i]!, fr[i - 1]!));
+  }
+  return steps;
+}
+
 /** The recording's largest per-frame jump within the model's paths, degrees. */
 export function sourceMaxJumpDeg(model: SynthesisModel): number {
   const s = model.source.state;
