@@ -96,11 +96,11 @@ export function transitionRow(model: SynthesisModel, current: number | null, s: 
     logE[k] = w.logE;
     turns[k] = w.turn;
   });
-  return { paths, p: normalise(logE), turns };
+  return { paths, p: normaliseLogWeights(logE), turns };
 }
 
 /** exp(l_k) / Σ exp(l), computed from the largest so that far targets do not underflow every weight. */
-function normalise(logE: Float64Array): Float64Array {
+export function normaliseLogWeights(logE: Float64Array): Float64Array {
   let max = -Infinity;
   for (const l of logE) max = Math.max(max, l);
   const p = new Float64Array(logE.length);

@@ -23,27 +23,35 @@ export interface SynthesisState {
   origin: 'graph' | 'inferred' | 'return';
 }
 
-export interface SynthesisPath {
-  /** Position in the model's path list (kept paths first, in `paths`; pruned ones in `pruned`). */
+/** What every played path is, whatever it is made of (a clip's frames, a camera recording's body images). */
+export interface PlayedVariant {
+  /** Position in its model's path list. */
   index: number;
-  /** The graph edge it traverses (its mirror for a mirrored path); null for a dwell. */
-  edgeId: string | null;
-  /** That edge's name (`aa*`, `(xa)*` …), null for a dwell. */
+  /** The graph edge's name (`aa*`, `(xa)*` …; its mirror's for a mirrored path), null for a dwell. */
   edge: string | null;
   /** State ids at its start (n_j) and end (m_j). */
   from: string;
   to: string;
-  /** File frames it is made of, first ≤ last (1-based, as the graph's spans). */
+  /** The recording's frames it is made of, first ≤ last, in the recording's own numbering. */
   span: [number, number];
   /** Played from the last frame to the first. */
   backward: boolean;
-  /** Played as its mirror image WΨ, root track mirrored. */
+  /** Played as its mirror image, its track mirrored (x → −x). */
   mirrored: boolean;
   /** A dwell: the state held. */
   still: boolean;
-  /** Clip frame indices in the order played. */
+  /** Frame indices into the recording, in the order played. */
   frames: Int32Array;
   duration_s: number;
+}
+
+export interface SynthesisPath extends PlayedVariant {
+  /** Position in the model's path list (kept paths first, in `paths`; pruned ones in `pruned`). */
+  index: number;
+  /** The graph edge it traverses (its mirror for a mirrored path); null for a dwell. */
+  edgeId: string | null;
+  /** File frames it is made of, first ≤ last (1-based, as the graph's spans). */
+  span: [number, number];
   /** Δx_j: root displacement over the path in the frame of its starting heading, [sideways x (left +), forward z], metres. */
   move: [number, number];
   /** Heading change over the path, radians (+ turns left). */

@@ -21,7 +21,8 @@
 import { racemise } from '../graph/index';
 import type { MotionGraph } from '../graph/types';
 import { largestComponent } from './components';
-import { edgeTraversals, graphStates, playedVariants, type SynthesisState, type Traversal } from './paths';
+import { edgeTraversals, graphStates, playedVariants, type PlayedVariant, type SynthesisState, type Traversal } from './paths';
+import { normaliseLogWeights } from './markov';
 import { drawIndex, seededRandom, type Random } from './random';
 import { reachedText } from './controller';
 
@@ -36,21 +37,9 @@ export interface SpriteTrack {
   width: number;
 }
 
-export interface SpritePath {
-  /** Position in the model's path list. */
-  index: number;
-  /** The graph edge's name (its mirror's for a mirrored path), null for a dwell. */
-  edge: string | null;
-  from: string;
-  to: string;
+export interface SpritePath extends PlayedVariant {
   /** Recording frames it is made of, first ≤ last (0-based). */
   span: [number, number];
-  backward: boolean;
-  mirrored: boolean;
-  still: boolean;
-  /** Recording frame indices in the order played. */
-  frames: Int32Array;
-  duration_s: number;
   /** Δx_j: the centroid's displacement over the path as played, [x right, y down], pixels. */
   move: [number, number];
   /** Per frame, the centroid relative to the path's first frame (x, y pairs, pixels, mirrored when played mirrored). */
@@ -183,13 +172,7 @@ export function spriteRow(model: SpriteModel, current: number | null, at: [numbe
       logE[k] = -beta * ((m[0] - fx) ** 2 + (m[1] - fy) ** 2);
     });
   }
-  let max = -Infinity;
-  for (const l of logE) max = Math.max(max, l);
-  const p = new Float64Array(paths.length);
-  let sum = 0;
-  for (let k = 0; k < p.length; k++) { p[k] = Math.exp(logE[k]! - max); sum += p[k]!; }
-  for (let k = 0; k < p.length; k++) p[k] = p[k]! / sum;
-  return { paths, p };
+  return { paths, p: normaliseLogWeights(logE) };
 }
 
 export function createSpriteController(model: SpriteModel, options: Partial<SpriteOptions> = {}): SpriteController {

@@ -23,7 +23,7 @@ import { decodeNpy } from '../../src/similarity/npy';
 import { DATA_DIR } from '../dataDir';
 import { writeWebm } from '../webm';
 import { ARTIFACTS } from './browser';
-import { waitForEmptyScene, writeFakeWebcam } from './fakeWebcam';
+import { takeCleanBackground, writeFakeWebcam } from './fakeWebcam';
 
 const W = 640;
 const H = 480;
@@ -106,16 +106,7 @@ describe('camera panel with the fake webcam', () => {
       await page.click('[data-testid="camera-start"]');
       await waitData(page, 'state', (v) => v === 'live', 30_000);
       // Like a person stepping out of view: capture when the camera shows the empty scene.
-      let noise = Infinity;
-      for (let attempt = 0; attempt < 3 && noise >= 10; attempt++) {
-        await waitForEmptyScene(page, PERF, attempt > 0);
-        await page.click('[data-testid="capture-background"]');
-        await page.waitForFunction((n) => {
-          const d = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset;
-          return d.background === 'set' && d.backgroundCount === String(n);
-        }, attempt + 1, { timeout: 60_000, polling: 50 });
-        noise = Number((await panelData(page)).noise);
-      }
+      const noise = await takeCleanBackground(page, PERF);
       // A clean background: only the sensor noise we drew (±3 per channel) remains.
       expect(noise).toBeLessThan(10);
       await waitData(page, 'frames', (v) => Number(v) >= 1, 30_000);

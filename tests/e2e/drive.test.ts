@@ -12,6 +12,10 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { runSynthesize, type SynthesizeReport } from '../../src/cli/synthesize';
+import { parseAmc } from '../../src/mocap/amc';
+import { parseAsf } from '../../src/mocap/asf';
+import { clipFromAmc } from '../../src/mocap/clip';
+import { bodyState } from '../../src/mocap/state';
 import { synthesize } from '../../src/mocap/synth';
 import { closeSession, openDemoPage, shot, waitStatus, type Session } from './browser';
 
@@ -159,3 +163,43 @@ it('refuses a target that is not a number, with a clear message, and loses nothi
   // The last drive's exports are still there.
   expect(await page.isEnabled('[data-testid="synth-export-paths-json"]')).toBe(true);
 });
+
+it('a clip opened as ASF + AMC is written back as AMC on its own ASF: the command line’s walk, Ψ to 1e-6', { timeout: 300_000 }, async () => {
+  const { page } = s;
+  const synth = synthesize('walking-turns');
+  writeFileSync(join(dir, 'turns.asf'), synth.asf);
+  writeFileSync(join(dir, 'turns.amc'), synth.amc);
+  await page.setInputFiles('[data-testid="open-files"]', [join(dir, 'turns.asf'), join(dir, 'turns.amc')]);
+  await waitStatus(page, /^turns\.amc — .* ready$/, 60_000);
+  // Its motion graph found (the Drive status keeps the last drive's words until Go).
+  await page.waitForFunction(() => {
+    const g = document.querySelector<HTMLElement>('#graph-panel')!.dataset;
+    return g.state === 'done' && g.clip === 'turns.amc';
+  }, undefined, { timeout: 120_000, polling: 100 });
+  await fillForm(page, { x: '-1', z: '2.5', beta: '0.5', seed: '2', 'max-turn': '15' });
+  await page.click('[data-testid="synth-go"]');
+  await page.waitForFunction(() => {
+    const d = document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset;
+    return d.state === 'done' && d.clip === 'turns.amc → (-1.0, 2.5)';
+  }, undefined, { timeout: 120_000, polling: 100 });
+  const save = async (kind: string, name: string) => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid="synth-export-${kind}"]`)]);
+    await dl.saveAs(join(dir, name));
+    return { text: readFileSync(join(dir, name), 'utf8'), suggested: dl.suggestedFilename() };
+  };
+  const asf = await save('asf', 'page.asf');
+  expect(asf.suggested).toBe('turns.asf');
+  expect(asf.text).toBe(synth.asf);
+  const amc = await save('amc', 'page.amc');
+  // The command line on the same files and settings writes its AMC; both read back alike.
+  await runSynthesize({ asf: join(dir, 'turns.asf'), amc: join(dir, 'turns.amc'), target: [-1, 2.5], start: [0, 0], seconds: 30, seed: 2, betaM: 0.5, maxTurnDeg: 15, amcOut: join(dir, 'cli.amc') });
+  const sk = parseAsf(synth.asf, 'turns.asf');
+  const fromPage = clipFromAmc(sk, parseAmc(amc.text, sk, 'page.amc'), 'page');
+  const fromCli = clipFromAmc(sk, parseAmc(readFileSync(join(dir, 'cli.amc'), 'utf8'), sk, 'cli.amc'), 'cli');
+  expect(fromPage.nFrames).toBe(fromCli.nFrames);
+  const a = bodyState(fromPage).psi, b = bodyState(fromCli).psi;
+  let worst = 0;
+  for (let k = 0; k < a.length; k++) worst = Math.max(worst, Math.abs(a[k]! - b[k]!));
+  expect(worst).toBeLessThan(1e-6);
+});
+

@@ -62,3 +62,21 @@ export async function waitForEmptyScene(page: Page, p: Performance, fresh: boole
     }
   }, [smallBackground(p), fresh, p.width, p.height] as const);
 }
+
+/**
+ * Takes the background as a person stepping out of view would: when the camera shows the empty
+ * scene, up to three times until it is clean (noise under 10 grey levels). Returns the noise.
+ */
+export async function takeCleanBackground(page: Page, p: Performance): Promise<number> {
+  let noise = Infinity;
+  for (let attempt = 0; attempt < 3 && noise >= 10; attempt++) {
+    await waitForEmptyScene(page, p, attempt > 0);
+    await page.click('[data-testid="capture-background"]');
+    await page.waitForFunction((n) => {
+      const d = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset;
+      return d.background === 'set' && d.backgroundCount === String(n);
+    }, attempt + 1, { timeout: 60_000, polling: 50 });
+    noise = Number(await page.$eval('[data-testid="camera-panel"]', (e) => (e as HTMLElement).dataset.noise));
+  }
+  return noise;
+}

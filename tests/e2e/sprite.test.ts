@@ -13,7 +13,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
 import type { Performance } from '../../src/camera/figure';
 import { ARTIFACTS, closeSession, openBrowser, type Session } from './browser';
-import { waitForEmptyScene, writeFakeWebcam } from './fakeWebcam';
+import { takeCleanBackground, writeFakeWebcam } from './fakeWebcam';
 
 const PERF: Performance = { width: 640, height: 480, fps: 30, emptyFrames: 45, symmetricFrames: 240, oneArmFrames: 0 };
 const REACH = PERF.width / 24;
@@ -38,7 +38,6 @@ afterAll(async () => {
 });
 
 const sprite = (page: Page) => page.$eval('[data-testid="sprite-panel"]', (e) => ({ ...(e as HTMLElement).dataset }) as Record<string, string>);
-const camera = (page: Page) => page.$eval('[data-testid="camera-panel"]', (e) => ({ ...(e as HTMLElement).dataset }) as Record<string, string>);
 
 async function walkDone(page: Page): Promise<Record<string, string>> {
   await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="sprite-panel"]')?.dataset.state === 'done', undefined, { timeout: 90_000, polling: 100 });
@@ -51,16 +50,7 @@ it('walks the recording’s body images to a typed target and to a clicked one',
   await page.fill('[data-testid="countdown"]', '0');
   await page.click('[data-testid="camera-start"]');
   await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.state === 'live', undefined, { timeout: 30_000 });
-  let noise = Infinity;
-  for (let attempt = 0; attempt < 3 && noise >= 10; attempt++) {
-    await waitForEmptyScene(page, PERF, attempt > 0);
-    await page.click('[data-testid="capture-background"]');
-    await page.waitForFunction((n) => {
-      const d = document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset;
-      return d.background === 'set' && d.backgroundCount === String(n);
-    }, attempt + 1, { timeout: 60_000, polling: 50 });
-    noise = Number((await camera(page)).noise);
-  }
+  expect(await takeCleanBackground(page, PERF)).toBeLessThan(10);
   await page.waitForFunction((n) => Number(document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.frames) >= n, RECORDED, { timeout: 240_000, polling: 100 });
   await page.click('[data-testid="camera-stop"]');
   await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="camera-panel"]')?.dataset.state === 'idle', undefined, { timeout: 10_000 });
