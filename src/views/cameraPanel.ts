@@ -494,6 +494,8 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
 
   // ---- the recording's motion graph (the page's graph job and graph view), and the sprite it drives
   const sprite = mountSpriteStage(graphOut.insertAdjacentElement('afterend', document.createElement('section')) as HTMLElement);
+  cam.on('reset', () => sprite.clear());
+  cam.on('source', () => sprite.clear());
   const graph = mountCameraGraph(graphOut, {
     analyse: deps.analyseGraph,
     stem: () => cam.stem,

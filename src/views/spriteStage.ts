@@ -21,6 +21,8 @@ export interface SpriteStage {
   readonly element: HTMLElement;
   /** The recording and its motion graph (graph frame f is recording frame f − 1), on a picture of this size. */
   setRecording(session: MaskSession, graph: MotionGraph, picture: { width: number; height: number }): void;
+  /** The recording is gone (a new source or background): the section is hidden until a graph is read again. */
+  clear(): void;
   destroy(): void;
 }
 
@@ -264,6 +266,12 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
         return;
       }
       status.textContent = `Ready: ${model.paths.length} paths${model.pruned ? ` (${model.pruned} left out: the walk could not come back from them)` : ''}. Type a target or click the stage.`;
+    },
+    clear() {
+      stop();
+      shown = null;
+      host.hidden = true;
+      setState('idle');
     },
     destroy() {
       stop();
