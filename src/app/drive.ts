@@ -133,7 +133,14 @@ export class DriveJob {
     store.subscribe((s, prev) => {
       const r = s.graph.result;
       if (r && r !== prev.graph.result) this.results.set(r.clip, r);
-      if (this.state.phase !== 'idle' && this.state.phase !== 'waiting') return;
+      if (this.state.phase === 'running') return;
+      if (this.state.phase !== 'idle' && this.state.phase !== 'waiting') {
+        // After a drive (done, stopped, refused) its words stay while its walk or its source is
+        // shown; another clip shown says whether that one can be driven.
+        const shown = currentClip(s);
+        const last = this.state.last;
+        if (s.currentId === prev.currentId || !shown || shown === last?.clip || shown === last?.source) return;
+      }
       const next = this.readiness();
       if (next.text !== this.state.text) this.set(next);
     });

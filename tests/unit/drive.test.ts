@@ -122,6 +122,13 @@ describe('driving the store’s clip', () => {
     }
     expect(added.map((p) => p.name)).toEqual(['walking-turns → (-1.8, -2.4)']);
     expect(store.state.currentId).toBe(o.clip.id);
+    // Its words stay while the walk is shown; another clip shown says whether it can be driven.
+    expect(job.state.text).toMatch(/^reached target in/);
+    const other: PageClip = { ...parsed, name: 'another', id: 'clip9' };
+    store.set({ clips: [...store.state.clips, other], ...showClipPatch(store.state, other.id) });
+    expect(job.state.text).toBe('Drive: the motion graph of another is not ready yet');
+    expect(job.state.last).toBe(o);
+    store.set(showClipPatch(store.state, o.clip.id));
     // Driving the walk's clip again drives its source.
     expect(job.sourceClip()).toBe(source);
     // The BVH export reads back to the walk's root track.
