@@ -14,6 +14,7 @@ import type { Page } from 'playwright-core';
 import { runSynthesize, type SynthesizeReport } from '../../src/cli/synthesize';
 import { parseAmc } from '../../src/mocap/amc';
 import { parseAsf } from '../../src/mocap/asf';
+import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState } from '../../src/mocap/state';
 import { synthesize } from '../../src/mocap/synth';
@@ -142,6 +143,30 @@ it('a click on the figure’s floor sets the target there, and the figure walks 
   expect(left).toBeLessThan(Math.hypot(...target));
   if (d.reached === 'true') expect(left).toBeLessThanOrEqual(0.5);
   await shot(page, 'drive-floor-click');
+});
+
+it('Stop keeps the walk so far: added as a clip of its own, exportable', async () => {
+  const { page } = s;
+  await page.check('[data-testid="synth-random"]');
+  await page.click('[data-testid="synth-go"]');
+  // A random walk runs its whole 30 s unless stopped: stop it once it has walked a little.
+  await page.waitForFunction(() => /walking… ([1-9]|\d\d)\.\d s/.test(document.querySelector('[data-testid="synth-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 20 });
+  await page.click('[data-testid="synth-stop"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.state === 'stopped', undefined, { timeout: 30_000, polling: 50 });
+  const status = await driveStatus(page);
+  expect(status).toMatch(/^stopped after (\d+\.\d) s \(\d+ paths?\), random walk; the walk so far is added$/);
+  const walked = Number(/after (\d+\.\d) s/.exec(status)![1]);
+  expect(walked).toBeGreaterThanOrEqual(1);
+  expect(walked).toBeLessThan(30);
+  const d = await panel(page);
+  expect(d.clip).toBe('walking-turns → random walk (seed 1) (stopped)');
+  await waitStatus(page, /^walking-turns → random walk \(seed 1\) \(stopped\) — /, 60_000);
+  const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-bvh"]')]);
+  await bvh.saveAs(join(dir, 'stopped.bvh'));
+  // The file holds what was walked: its frames, at the clip's rate, are the time the status gives.
+  const back = parseBvh(readFileSync(join(dir, 'stopped.bvh'), 'utf8'), 'stopped.bvh').clip;
+  expect((back.nFrames - 1) / back.fps).toBeCloseTo(walked, 1);
+  await page.uncheck('[data-testid="synth-random"]');
 });
 
 it('refuses a target that is not a number, with a clear message, and loses nothing', async () => {
