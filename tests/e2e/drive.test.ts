@@ -12,6 +12,11 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { runSynthesize, type SynthesizeReport } from '../../src/cli/synthesize';
+import { parseAmc } from '../../src/mocap/amc';
+import { parseAsf } from '../../src/mocap/asf';
+import { parseBvh } from '../../src/mocap/bvh';
+import { clipFromAmc } from '../../src/mocap/clip';
+import { bodyState } from '../../src/mocap/state';
 import { synthesize } from '../../src/mocap/synth';
 import { closeSession, openDemoPage, shot, waitStatus, type Session } from './browser';
 
@@ -89,11 +94,79 @@ it('walks the figure to a target 3 m away typed into the form, as the command li
   expect(pMap.n).toBeGreaterThan(1);
   expect(pMap.row).toBeGreaterThanOrEqual(0);
   expect(pMap.row).toBeLessThan(pMap.n);
+  // Following playback: at the walk's first frame the first path played is lit on the source's
+  // graph and its row marked on P; at the last, the last path's (the exported sequence is the truth).
+  const lit = () => page.evaluate(() => {
+    const p = document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset;
+    const el = document.querySelectorAll('[data-testid="synth-graph"] .mg-cursor');
+    return { path: p.currentPath, edge: p.currentEdge, count: el.length, ids: [...el].map((e) => e.getAttribute('data-id')), title: el[0]?.querySelector('title')?.textContent ?? '', row: document.querySelector<HTMLElement>('[data-testid="synth-p"]')!.dataset.row };
+  });
+  await page.click('button[data-act="first"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.currentPath !== undefined, undefined, { polling: 50, timeout: 10_000 });
+  const first = await lit();
+  expect(first.count).toBe(1);
+  expect(first.ids).toEqual([first.edge]);
+  expect(first.row).toBe(first.path);
+  if (r.paths[0]!.edge) expect(first.title.startsWith(`${r.paths[0]!.edge} (`)).toBe(true);
   // The figure at the walk's last frame, standing by the marked target.
   await page.click('button[data-act="last"]');
   await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="figure"]')!.dataset.frame !== '0', undefined, { polling: 50 });
+  const last = await lit();
+  expect(last.count).toBe(1);
+  expect(last.row).toBe(last.path);
+  if (r.paths.at(-1)!.edge) expect(last.title.startsWith(`${r.paths.at(-1)!.edge} (`)).toBe(true);
   await page.locator('[data-testid="figure"]').scrollIntoViewIfNeeded();
   await shot(page, 'drive');
+});
+
+it('a click on the figure’s floor sets the target there, and the figure walks toward it', async () => {
+  const { page } = s;
+  const canvas = page.locator('[data-testid="figure"] canvas');
+  await canvas.scrollIntoViewIfNeeded();
+  const box = (await canvas.boundingBox())!;
+  const before = (await panel(page)).clip;
+  // Low in the picture: the floor in front of the figure (the camera looks down on it).
+  await canvas.click({ position: { x: box.width * 0.3, y: box.height * 0.85 } });
+  await page.waitForFunction((c) => {
+    const d = document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset;
+    return d.state === 'done' && d.clip !== c;
+  }, before, { timeout: 120_000, polling: 100 });
+  const target: [number, number] = [Number(await page.inputValue('[data-testid="synth-x"]')), Number(await page.inputValue('[data-testid="synth-z"]'))];
+  expect(target.every(Number.isFinite)).toBe(true);
+  expect(target).not.toEqual(TARGET);
+  const d = await panel(page);
+  console.log(`[drive e2e] clicked the floor at (${target.join(', ')}): ${await driveStatus(page)}`);
+  expect(d.clip).toBe(`walking-turns → (${target[0].toFixed(1)}, ${target[1].toFixed(1)})`);
+  expect(await page.getAttribute('[data-testid="figure"]', 'data-marker')).toBe(`${target[0]},${target[1]}`);
+  const left = Math.hypot(Number(d.rootX) - target[0], Number(d.rootZ) - target[1]);
+  // It walked toward the point from the origin it starts at; when it says it arrived, it did.
+  expect(left).toBeLessThan(Math.hypot(...target));
+  if (d.reached === 'true') expect(left).toBeLessThanOrEqual(0.5);
+  await shot(page, 'drive-floor-click');
+});
+
+it('Stop keeps the walk so far: added as a clip of its own, exportable', async () => {
+  const { page } = s;
+  await page.check('[data-testid="synth-random"]');
+  await page.click('[data-testid="synth-go"]');
+  // A random walk runs its whole 30 s unless stopped: stop it once it has walked a little.
+  await page.waitForFunction(() => /walking… ([1-9]|\d\d)\.\d s/.test(document.querySelector('[data-testid="synth-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 20 });
+  await page.click('[data-testid="synth-stop"]');
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.state === 'stopped', undefined, { timeout: 30_000, polling: 50 });
+  const status = await driveStatus(page);
+  expect(status).toMatch(/^stopped after (\d+\.\d) s \(\d+ paths?\), random walk; the walk so far is added$/);
+  const walked = Number(/after (\d+\.\d) s/.exec(status)![1]);
+  expect(walked).toBeGreaterThanOrEqual(1);
+  expect(walked).toBeLessThan(30);
+  const d = await panel(page);
+  expect(d.clip).toBe('walking-turns → random walk (seed 1) (stopped)');
+  await waitStatus(page, /^walking-turns → random walk \(seed 1\) \(stopped\) — /, 60_000);
+  const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-bvh"]')]);
+  await bvh.saveAs(join(dir, 'stopped.bvh'));
+  // The file holds what was walked: its frames, at the clip's rate, are the time the status gives.
+  const back = parseBvh(readFileSync(join(dir, 'stopped.bvh'), 'utf8'), 'stopped.bvh').clip;
+  expect((back.nFrames - 1) / back.fps).toBeCloseTo(walked, 1);
+  await page.uncheck('[data-testid="synth-random"]');
 });
 
 it('refuses a target that is not a number, with a clear message, and loses nothing', async () => {
@@ -115,3 +188,43 @@ it('refuses a target that is not a number, with a clear message, and loses nothi
   // The last drive's exports are still there.
   expect(await page.isEnabled('[data-testid="synth-export-paths-json"]')).toBe(true);
 });
+
+it('a clip opened as ASF + AMC is written back as AMC on its own ASF: the command line’s walk, Ψ to 1e-6', { timeout: 300_000 }, async () => {
+  const { page } = s;
+  const synth = synthesize('walking-turns');
+  writeFileSync(join(dir, 'turns.asf'), synth.asf);
+  writeFileSync(join(dir, 'turns.amc'), synth.amc);
+  await page.setInputFiles('[data-testid="open-files"]', [join(dir, 'turns.asf'), join(dir, 'turns.amc')]);
+  await waitStatus(page, /^turns\.amc — .* ready$/, 60_000);
+  // Its motion graph found (the Drive status keeps the last drive's words until Go).
+  await page.waitForFunction(() => {
+    const g = document.querySelector<HTMLElement>('#graph-panel')!.dataset;
+    return g.state === 'done' && g.clip === 'turns.amc';
+  }, undefined, { timeout: 120_000, polling: 100 });
+  await fillForm(page, { x: '-1', z: '2.5', beta: '0.5', seed: '2', 'max-turn': '15' });
+  await page.click('[data-testid="synth-go"]');
+  await page.waitForFunction(() => {
+    const d = document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset;
+    return d.state === 'done' && d.clip === 'turns.amc → (-1.0, 2.5)';
+  }, undefined, { timeout: 120_000, polling: 100 });
+  const save = async (kind: string, name: string) => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid="synth-export-${kind}"]`)]);
+    await dl.saveAs(join(dir, name));
+    return { text: readFileSync(join(dir, name), 'utf8'), suggested: dl.suggestedFilename() };
+  };
+  const asf = await save('asf', 'page.asf');
+  expect(asf.suggested).toBe('turns.asf');
+  expect(asf.text).toBe(synth.asf);
+  const amc = await save('amc', 'page.amc');
+  // The command line on the same files and settings writes its AMC; both read back alike.
+  await runSynthesize({ asf: join(dir, 'turns.asf'), amc: join(dir, 'turns.amc'), target: [-1, 2.5], start: [0, 0], seconds: 30, seed: 2, betaM: 0.5, maxTurnDeg: 15, amcOut: join(dir, 'cli.amc') });
+  const sk = parseAsf(synth.asf, 'turns.asf');
+  const fromPage = clipFromAmc(sk, parseAmc(amc.text, sk, 'page.amc'), 'page');
+  const fromCli = clipFromAmc(sk, parseAmc(readFileSync(join(dir, 'cli.amc'), 'utf8'), sk, 'cli.amc'), 'cli');
+  expect(fromPage.nFrames).toBe(fromCli.nFrames);
+  const a = bodyState(fromPage).psi, b = bodyState(fromCli).psi;
+  let worst = 0;
+  for (let k = 0; k < a.length; k++) worst = Math.max(worst, Math.abs(a[k]! - b[k]!));
+  expect(worst).toBeLessThan(1e-6);
+});
+
