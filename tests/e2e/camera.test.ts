@@ -261,10 +261,12 @@ describe('camera panel with the fake webcam', () => {
           const c = document.querySelector<HTMLCanvasElement>('[data-testid="camera-live-plot"]')!;
           const g = c.getContext('2d')!;
           const w = c.width, h = c.height;
-          // The last 12 frames on the identity axis (bottom two rows, right end).
-          const img = g.getImageData(w - 24, h - 2, 24, 2).data;
+          // The last 12 frames on the identity axis: the cells (i, i), the bottom row's even
+          // columns (docs/triangle-plot.md §1). The row above holds (i, i + 1), whose value
+          // depends on how far apart two kept frames are, so on what a busy machine dropped.
+          const img = g.getImageData(w - 24, h - 1, 24, 1).data;
           let r = 0, gg = 0, n = 0;
-          for (let q = 0; q < img.length; q += 4) { if (img[q + 3] === 255) { r += img[q]!; gg += img[q + 1]!; n++; } }
+          for (let q = 0; q < img.length; q += 8) { if (img[q + 3] === 255) { r += img[q]!; gg += img[q + 1]!; n++; } }
           return { r: r / n, g: gg / n, n, zs: Number(document.querySelector<HTMLElement>('[data-testid="camera-panel"]')!.dataset.scrubZStarIi) };
         });
       };
@@ -287,7 +289,7 @@ describe('camera panel with the fake webcam', () => {
       const one = await axisColour(kOne);
       await page.screenshot({ path: join(ARTIFACTS, 'camera-one-arm.png'), fullPage: true });
       console.log(`[camera e2e] identity axis: symmetric rgb(${sym.r.toFixed(0)}, ${sym.g.toFixed(0)}) Z*ii ${sym.zs}; one arm rgb(${one.r.toFixed(0)}, ${one.g.toFixed(0)}) Z*ii ${one.zs}; under the automatic contrast symmetric rgb(${symAuto.r.toFixed(0)}, ${symAuto.g.toFixed(0)}), one arm rgb(${oneAuto.r.toFixed(0)}, ${oneAuto.g.toFixed(0)})`);
-      expect(sym.n).toBeGreaterThan(20);
+      expect(sym.n).toBeGreaterThanOrEqual(10);
       // White: both channels bright.
       expect(sym.r).toBeGreaterThan(235);
       expect(sym.g).toBeGreaterThan(0.92 * sym.r);

@@ -148,26 +148,44 @@ it('a click on the figure’s floor sets the target there, and the figure walks 
 it('Stop keeps the walk so far: added as a clip of its own, exportable', async () => {
   const { page } = s;
   await page.check('[data-testid="synth-random"]');
-  await page.click('[data-testid="synth-go"]');
-  // A random walk runs its whole 30 s unless stopped: stop it once it has walked a little.
-  await page.waitForFunction(() => /walking… ([1-9]|\d\d)\.\d s/.test(document.querySelector('[data-testid="synth-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 20 });
-  await page.click('[data-testid="synth-stop"]');
-  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.state === 'stopped', undefined, { timeout: 30_000, polling: 50 });
-  const status = await driveStatus(page);
-  expect(status).toMatch(/^stopped after (\d+\.\d) s \(\d+ paths?\), random walk; the walk so far is added$/);
-  const walked = Number(/after (\d+\.\d) s/.exec(status)![1]);
-  expect(walked).toBeGreaterThanOrEqual(1);
-  expect(walked).toBeLessThan(30);
-  const d = await panel(page);
-  expect(d.clip).toBe('walking-turns → random walk (seed 1) (stopped)');
-  await waitStatus(page, /^walking-turns → random walk \(seed 1\) \(stopped\) — /, 60_000);
-  const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-bvh"]')]);
-  await bvh.saveAs(join(dir, 'stopped.bvh'));
-  // The file holds what was walked: its frames, at the clip's rate, are the time the status gives.
-  const back = parseBvh(readFileSync(join(dir, 'stopped.bvh'), 'utf8'), 'stopped.bvh').clip;
-  expect((back.nFrames - 1) / back.fps).toBeCloseTo(walked, 1);
-  await page.uncheck('[data-testid="synth-random"]');
+  try {
+    await stopWalkAfterOneSecond(page);
+    await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="drive-panel"]')!.dataset.state === 'stopped', undefined, { timeout: 30_000, polling: 50 });
+    const status = await driveStatus(page);
+    expect(status).toMatch(/^stopped after (\d+\.\d) s \(\d+ paths?\), random walk; the walk so far is added$/);
+    const walked = Number(/after (\d+\.\d) s/.exec(status)![1]);
+    expect(walked).toBeGreaterThanOrEqual(1);
+    expect(walked).toBeLessThan(30);
+    const d = await panel(page);
+    expect(d.clip).toBe('walking-turns → random walk (seed 1) (stopped)');
+    await waitStatus(page, /^walking-turns → random walk \(seed 1\) \(stopped\) — /, 60_000);
+    const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="synth-export-bvh"]')]);
+    await bvh.saveAs(join(dir, 'stopped.bvh'));
+    // The file holds what was walked: its frames, at the clip's rate, are the time the status gives.
+    const back = parseBvh(readFileSync(join(dir, 'stopped.bvh'), 'utf8'), 'stopped.bvh').clip;
+    expect((back.nFrames - 1) / back.fps).toBeCloseTo(walked, 1);
+  } finally {
+    await page.uncheck('[data-testid="synth-random"]');
+  }
 });
+
+/**
+ * Starts a random walk (it runs its whole 30 s unless stopped) and stops it once it has walked
+ * a little. Stop is pressed inside the page, as the status first shows a second walked: a press
+ * sent from the test would race the walk, which a fast machine finishes before it lands.
+ */
+async function stopWalkAfterOneSecond(page: Page): Promise<void> {
+  await page.evaluate(() => {
+    const status = document.querySelector('[data-testid="synth-status"]')!;
+    const watch = new MutationObserver(() => {
+      if (!/walking… ([1-9]|\d\d)\.\d s/.test(status.textContent ?? '')) return;
+      watch.disconnect();
+      document.querySelector<HTMLButtonElement>('[data-testid="synth-stop"]')!.click();
+    });
+    watch.observe(status, { childList: true, characterData: true, subtree: true });
+  });
+  await page.click('[data-testid="synth-go"]');
+}
 
 it('refuses a target that is not a number, with a clear message, and loses nothing', async () => {
   const { page } = s;
