@@ -12,6 +12,7 @@
  * only a worker (or page) can hand it those; RGBA buffers work anywhere.
  */
 import { CvMasker, opencvReady } from './cvMask';
+import { FramePixels } from './framePixels';
 import { bodyThumbnail, centredGrid, gridSpecFor, maskMoments } from './grid';
 import { backgroundNoise, bodyMask, DEFAULT_MASK_PARAMS, medianBackground } from './image';
 import type { OpenCv } from './opencvTypes';
@@ -39,9 +40,7 @@ export class VisionHost {
   private pending: Uint8ClampedArray[] = [];
   /** Background parts are converted at once (the camera stalls while its frames are held), one after another. */
   private backgroundChain: Promise<void> = Promise.resolve();
-  private convertCanvas: OffscreenCanvas | null = null;
-  private convertCtx: OffscreenCanvasRenderingContext2D | null = null;
-  private copyToRgba = true;
+  private readonly pixels = new FramePixels();
 
   constructor(private readonly post: Post) {}
 
@@ -108,7 +107,7 @@ export class VisionHost {
     for (const f of m.frames) {
       if (f instanceof ArrayBuffer) this.pending.push(new Uint8ClampedArray(f));
       else {
-        try { this.pending.push(await this.framePixels(f, width, height)); } finally { f.close(); }
+        try { this.pending.push(await this.pixels.read(f, width, height)); } finally { f.close(); }
       }
     }
     if (!m.last) return;
@@ -124,30 +123,6 @@ export class VisionHost {
     this.post({ type: 'background', id: m.id ?? 0, width, height, frames: pixels.length, noise, floor });
   }
 
-  /**
-   * RGBA pixels of a VideoFrame at w × h: VideoFrame.copyTo converts straight into our buffer
-   * when the sizes agree and the browser supports RGBA output; otherwise a 2D canvas scales and
-   * converts.
-   */
-  private async framePixels(frame: VideoFrame, w: number, h: number): Promise<Uint8ClampedArray> {
-    if (this.copyToRgba && frame.displayWidth === w && frame.displayHeight === h && frame.visibleRect?.width === w && frame.visibleRect?.height === h) {
-      try {
-        const out = new Uint8ClampedArray(w * h * 4);
-        await frame.copyTo(out, { format: 'RGBA', colorSpace: 'srgb' } as VideoFrameCopyToOptions);
-        return out;
-      } catch {
-        this.copyToRgba = false;
-      }
-    }
-    if (!this.convertCanvas || this.convertCanvas.width !== w || this.convertCanvas.height !== h) {
-      this.convertCanvas = new OffscreenCanvas(w, h);
-      this.convertCtx = this.convertCanvas.getContext('2d', { willReadFrequently: true });
-    }
-    if (!this.convertCtx) throw new Error('vision worker: no 2D canvas for frame conversion');
-    this.convertCtx.drawImage(frame, 0, 0, w, h);
-    return this.convertCtx.getImageData(0, 0, w, h).data;
-  }
-
   private async processFrame(m: FrameRequest): Promise<void> {
     const t0 = performance.now();
     const { width: w, height: h } = m;
@@ -158,7 +133,7 @@ export class VisionHost {
         this.post({ type: 'error', id: m.id, message: `no background for ${w}×${h} frames yet: capture the background first` });
         return;
       }
-      if (m.frame) rgba = await this.framePixels(m.frame, w, h);
+      if (m.frame) rgba = await this.pixels.read(m.frame, w, h);
       else if (m.data) rgba = new Uint8ClampedArray(m.data);
       else throw new Error('vision worker: a frame message without pixels');
     } finally {

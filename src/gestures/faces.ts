@@ -57,7 +57,7 @@ const CASCADE_FILE = 'haarcascade_frontalface_default.xml';
 
 /**
  * A CascadeClassifier from the cascade's bytes, written into opencv's virtual file system
- * (the file is written once per module instance and reused).
+ * (the file is written once per module instance and reused; one that does not load is removed).
  */
 export function loadFaceCascade(cv: Cv, xml: Uint8Array): CascadeClassifier {
   let exists: boolean;
@@ -68,8 +68,17 @@ export function loadFaceCascade(cv: Cv, xml: Uint8Array): CascadeClassifier {
   }
   if (!exists) cv.FS_createDataFile('/', CASCADE_FILE, xml, true, false, false);
   const classifier = new cv.CascadeClassifier();
-  if (!classifier.load(CASCADE_FILE)) {
+  let loaded: boolean;
+  try {
+    loaded = classifier.load(CASCADE_FILE);
+  } catch {
+    // opencv.js throws a C++ exception (a bare number) on XML it cannot parse.
+    loaded = false;
+  }
+  if (!loaded) {
     classifier.delete();
+    // A bad file must not stay in the way of a good one loaded later.
+    try { cv.FS.unlink(`/${CASCADE_FILE}`); } catch { /* not written, or already gone */ }
     throw new Error('faces: the Haar cascade did not load (not a cascade XML file?)');
   }
   return classifier;

@@ -47,7 +47,7 @@ export interface GesturesCv extends Omit<OpenCv, 'Mat'> {
   readonly RectVector: new () => RectVector;
   readonly Rect: new (x: number, y: number, width: number, height: number) => CvRect;
   readonly CascadeClassifier: new () => CascadeClassifier;
-  readonly FS: { analyzePath(path: string): { exists: boolean } };
+  readonly FS: { analyzePath(path: string): { exists: boolean }; unlink(path: string): void };
   FS_createDataFile(parent: string, name: string, data: Uint8Array, canRead: boolean, canWrite: boolean, canOwn: boolean): void;
 
   readonly CV_8UC3: number;

@@ -46,6 +46,10 @@ export interface GesturePipelineOptions {
   detectEveryFrame: boolean;
 }
 
+/** Live face-width smoothing: the weight of each new box, and the relative jump that restarts it. */
+const FACE_SMOOTHING = 0.15;
+const FACE_JUMP = 0.25;
+
 function describeFaces(n: number): string {
   return n > 1 ? `${n} faces: using the larger` : 'face found';
 }
@@ -59,6 +63,8 @@ export class GesturePipeline {
   readonly blobFinder: BlobFinder;
   private readonly grey: GestureMat;
   private readonly detectEveryFrame: boolean;
+  /** The smoothed face width of the live frames so far (0: none yet). */
+  private smoothWidth = 0;
 
   constructor(cv: Cv, classifier: CascadeClassifier, width: number, height: number, options: Partial<GesturePipelineOptions> = {}) {
     this.cv = cv;
@@ -74,6 +80,21 @@ export class GesturePipeline {
   /** Forget the tracked face (a new scene or camera). */
   reset(): void {
     this.detector.reset();
+    this.smoothWidth = 0;
+  }
+
+  /**
+   * The face width the scales come from (docs/gestures.md §5). Stills use the box as found.
+   * Live, a face's size changes slowly but its box jitters by up to ±8 % between tracked and
+   * fully detected frames, which moves c_max by twice that and a held sign's Z below the
+   * recogniser's floor: the width is smoothed over frames (a jump of a quarter or more is a
+   * new face or a new distance and is taken at once).
+   */
+  private scaleWidth(width: number): number {
+    if (this.detectEveryFrame) return width;
+    const prev = this.smoothWidth;
+    this.smoothWidth = prev > 0 && Math.abs(width - prev) < FACE_JUMP * prev ? prev + FACE_SMOOTHING * (width - prev) : width;
+    return this.smoothWidth;
   }
 
   /**
@@ -138,7 +159,7 @@ export class GesturePipeline {
       frame.message = `${describeFaces(faces.length)}; ${frame.blobs.length === 0 ? 'no forearm' : 'one forearm'} found, two needed`;
       return frame;
     }
-    const scales = scalesFromFace(face.width);
+    const scales = scalesFromFace(this.scaleWidth(face.width));
     const features = particleFeatures(frame.blobs[0]!.moments, frame.blobs[1]!.moments, fc[0], fc[1]);
     frame.scales = scales;
     frame.features = features;
