@@ -6,7 +6,7 @@
  * is the number to compare between machines. Node's opencv.js is the same WebAssembly the page
  * runs, without the frame transfer and the drawing.
  *
- *   npx tsx bench/gesturesLive.ts [--frames N]
+ *   npx tsx bench/gesturesSession.ts [--frames N]
  */
 import { loadFaceCascade } from '../src/gestures/faces';
 import { Raster } from '../src/gestures/paint';

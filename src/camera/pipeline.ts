@@ -23,7 +23,8 @@ import { recordingStem } from './recording';
 import { MaskSession } from './session';
 import { PipelineStats } from './stats';
 import { openVideoFrames, type VideoFrames } from './videoFile';
-import { VideoGrabber } from './videoGrab';
+import { FrameCallbacks, VideoGrabber } from './videoGrab';
+import { EventHub } from '../lib/events';
 import { spreadIndices } from './videoTrack';
 import { VisionClient } from './visionClient';
 import { describeCameraError, NO_CAMERA_ACCESS, openWebcam, stopStream, webcamAvailable } from './webcam';
@@ -84,8 +85,6 @@ export interface CameraPipelineDeps {
   clock?: () => number;
 }
 
-type Listeners = { [K in keyof CameraEvents]?: Set<(e: CameraEvents[K]) => void> };
-
 export class CameraPipeline {
   readonly stats = new PipelineStats();
   private readonly video: HTMLVideoElement;
@@ -94,7 +93,7 @@ export class CameraPipeline {
   private readonly createWorker: () => WorkerLike;
   private readonly loadKernel: () => Promise<MasksKernel>;
   private readonly clock: () => number;
-  private readonly listeners: Listeners = {};
+  private readonly events = new EventHub<CameraEvents>();
   private readonly inFlight = new InFlight();
   private readonly pump: LivePump;
 
@@ -120,13 +119,14 @@ export class CameraPipeline {
   /** When the webcam started (ms), and the capture time of the recording's first frame (s). */
   private t0 = 0;
   private t0Session = 0;
-  private frameCallback = 0;
+  private readonly frameCallbacks: FrameCallbacks;
   private last: MaskReply | null = null;
   private destroyed = false;
 
   constructor(deps: CameraPipelineDeps) {
     this.video = deps.video;
     this.grabber = new VideoGrabber(deps.video);
+    this.frameCallbacks = new FrameCallbacks(deps.video);
     this.engineWanted = deps.engine ?? 'opencv';
     this.createWorker = deps.createWorker ?? (() => new Worker(new URL('../../workers/vision.worker.ts', import.meta.url), { type: 'module' }));
     this.loadKernel = deps.loadKernel ?? (() => loadMasksKernel(masksWasmUrl));
@@ -150,15 +150,11 @@ export class CameraPipeline {
   get running(): boolean { return this.current === 'live' || this.current === 'video'; }
 
   on<K extends keyof CameraEvents>(event: K, fn: (e: CameraEvents[K]) => void): () => void {
-    let set = this.listeners[event] as Set<(e: CameraEvents[K]) => void> | undefined;
-    if (!set) { set = new Set(); (this.listeners as Record<K, unknown>)[event] = set; }
-    set.add(fn);
-    return () => { set.delete(fn); };
+    return this.events.on(event, fn);
   }
 
   private emit<K extends keyof CameraEvents>(event: K, e: CameraEvents[K]): void {
-    const set = this.listeners[event] as Set<(e: CameraEvents[K]) => void> | undefined;
-    if (set) for (const fn of [...set]) fn(e);
+    this.events.emit(event, e);
   }
 
   private say(text: string, error = false): void {
@@ -374,8 +370,7 @@ export class CameraPipeline {
       this.emit('capture', { active: false });
     }
     if (this.stream) { stopStream(this.stream); this.stream = null; }
-    if (this.frameCallback && 'cancelVideoFrameCallback' in this.video) this.video.cancelVideoFrameCallback(this.frameCallback);
-    this.frameCallback = 0;
+    this.frameCallbacks.cancel();
     this.inFlight.reset();
     this.pump.idle();
     this.video.pause();
@@ -404,12 +399,7 @@ export class CameraPipeline {
   // ---- live frames
 
   private scheduleFrame(): void {
-    if (this.frameCallback || this.destroyed) return;
-    if ('requestVideoFrameCallback' in this.video) {
-      this.frameCallback = this.video.requestVideoFrameCallback((now, meta) => this.onFrame(now, meta));
-    } else {
-      this.frameCallback = requestAnimationFrame((now) => this.onFrame(now));
-    }
+    if (!this.destroyed) this.frameCallbacks.request((now, meta) => this.onFrame(now, meta));
   }
 
   /**
@@ -417,7 +407,6 @@ export class CameraPipeline {
    * wait: when the worker is behind, the frame is dropped and counted (src/camera/pump.ts).
    */
   private onFrame(now: number, meta?: VideoFrameCallbackMetadata): void {
-    this.frameCallback = 0;
     if (this.destroyed || this.current !== 'live') return;
     this.scheduleFrame();
     const s = this.recording;

@@ -92,3 +92,29 @@ export class VideoGrabber {
     return { data: this.ctx!.getImageData(0, 0, w, h).data.buffer as ArrayBuffer, w, h };
   }
 }
+
+/**
+ * One pending callback at the next frame a <video> shows (requestVideoFrameCallback, with its
+ * metadata), or at the next animation frame where the browser has no such call.
+ */
+export class FrameCallbacks {
+  private id = 0;
+  private viaVideo = true;
+
+  constructor(private readonly video: HTMLVideoElement) {}
+
+  /** Asks for `fn` at the next frame, unless a callback is already pending. */
+  request(fn: (now: number, meta?: VideoFrameCallbackMetadata) => void): void {
+    if (this.id) return;
+    this.viaVideo = 'requestVideoFrameCallback' in this.video;
+    if (this.viaVideo) this.id = this.video.requestVideoFrameCallback((now, meta) => { this.id = 0; fn(now, meta); });
+    else this.id = requestAnimationFrame((now) => { this.id = 0; fn(now); });
+  }
+
+  cancel(): void {
+    if (!this.id) return;
+    if (!this.viaVideo) cancelAnimationFrame(this.id);
+    else if ('cancelVideoFrameCallback' in this.video) this.video.cancelVideoFrameCallback(this.id);
+    this.id = 0;
+  }
+}

@@ -4,7 +4,7 @@
  * src/camera/raster.ts). Views only: every value comes from the recording or the worker.
  */
 import type { MaskReply } from '../camera/messages';
-import { rasterWindow } from '../camera/raster';
+import { rasterWindow, type WindowView } from '../camera/raster';
 import type { ColourLut } from '../similarity/colour';
 import type { MaskSession } from '../camera/session';
 
@@ -65,8 +65,8 @@ export class LiveTriangle {
     this.image = new ImageData(new Uint8ClampedArray(this.raster.buffer), 2 * W, W);
   }
 
-  /** Draws the recording's window through the display table `lut`; returns what it shows. */
-  draw(session: MaskSession, lut: ColourLut): { first: number; end: number; window: number } {
+  /** Draws a recording's window (body images or gesture states) through the display table `lut`; returns what it shows. */
+  draw(session: { windowView(): WindowView; fps(): number }, lut: ColourLut): { first: number; end: number; window: number } {
     const view = session.windowView();
     if (!this.image || this.raster.length !== 2 * view.window * view.window) this.resize(view.window);
     rasterWindow(view, lut, this.raster);

@@ -30,11 +30,19 @@ export interface CameraGraphOptions {
   onPick?: (s: RecordingSpans, k: number) => void;
   /** The exports' file stem. */
   stem: () => string;
+  /** The thresholds the analysis starts from (default: the body images' levels, docs/camera.md §7). */
+  thresholds?: Partial<GraphThresholds>;
+}
+
+/** A recording that builds its own analysis input (the gesture states, docs/gestures.md §16). */
+export interface GraphableRecording {
+  readonly length: number;
+  graphInput(): MotionInput;
 }
 
 export interface CameraGraph {
   /** Reads the recording's graph (again); resolves when it is drawn, failed or was superseded. */
-  read(session: MaskSession | null): Promise<void>;
+  read(session: MaskSession | GraphableRecording | null): Promise<void>;
   destroy(): void;
 }
 
@@ -55,7 +63,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
   const status = host.querySelector<HTMLParagraphElement>('.cam-graph-status')!;
   const viewHost = host.querySelector<HTMLDivElement>('.cam-graph-view')!;
   const exportsRow = host.querySelector<HTMLDivElement>('.cam-graph-exports')!;
-  let thresholds: GraphThresholds = { ...DEFAULT_THRESHOLDS, ...maskThresholds() };
+  let thresholds: GraphThresholds = { ...DEFAULT_THRESHOLDS, ...(opts.thresholds ?? maskThresholds()) };
   let view: GraphView | null = null;
   let input: MotionInput | null = null;
   let analysis: MotionAnalysis | null = null;
@@ -126,7 +134,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
       // Let the message paint before the recording's matrices are read on this thread.
       await new Promise((r) => setTimeout(r, 30));
       try {
-        input = recordingGraphInput(session);
+        input = 'graphInput' in session ? session.graphInput() : recordingGraphInput(session);
       } catch (e) {
         status.textContent = `The motion graph could not be read: ${e instanceof Error ? e.message : String(e)}`;
         return;

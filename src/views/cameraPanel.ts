@@ -22,6 +22,7 @@ import { contrastLut } from '../similarity/colour';
 import { recordingNpy, recordingSource } from '../camera/recording';
 import type { MaskSession } from '../camera/session';
 import { mountCameraGraph, type AnalyseGraph } from './cameraGraph';
+import { mountGesturePanel, type GesturePanel } from './gesturePanel';
 import { drawBodyImage, drawMaskGrid, drawMaskOverlay, LiveTriangle } from './cameraDraw';
 import { downloadBlob } from './download';
 import { mountSpanOverlay, type SpanOverlay } from './graphView';
@@ -79,6 +80,7 @@ function injectStyle(): void {
 .cam-stats { font-size: .85em; color: #888; font-variant-numeric: tabular-nums; }
 .cam-graph-status { margin: 0; }
 .cam-graph-view { max-width: 600px; }
+.cam.is-gestures > :not(.cam-keep) { display: none; }
 `;
   document.head.appendChild(s);
 }
@@ -90,7 +92,11 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
   root.className = 'cam';
   root.dataset.testid = 'camera-panel';
   root.innerHTML = `
-    <h2 class="panel-title">Camera: body images</h2>
+    <h2 class="panel-title cam-keep" data-testid="camera-title">Camera: body images</h2>
+    <div class="cam-row cam-mode cam-keep" role="radiogroup" aria-label="What the camera reads">
+      <label><input type="radio" name="camera-mode" value="body" checked data-testid="camera-mode-body"> Body images</label>
+      <label><input type="radio" name="camera-mode" value="gestures" data-testid="camera-mode-gestures"> Gestures (flag semaphore)</label>
+    </div>
     <div class="cam-row cam-sources">
       <button type="button" data-testid="camera-start">Enable webcam</button>
       <button type="button" data-testid="camera-stop" hidden>Stop</button>
@@ -196,6 +202,30 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
   const graphOut = $<HTMLDivElement>('camera-graph-result');
 
   const cam = new CameraPipeline({ video, engine: deps.engine });
+
+  // ---- the Gestures mode (docs/gestures.md §15): its own view, mounted on first use
+  const title = $<HTMLHeadingElement>('camera-title');
+  const gestureHost = document.createElement('div');
+  gestureHost.className = 'cam-keep';
+  gestureHost.hidden = true;
+  root.appendChild(gestureHost);
+  let gestures: GesturePanel | null = null;
+  const gesturesShown = () => root.classList.contains('is-gestures');
+  function showMode(mode: 'body' | 'gestures'): void {
+    const g = mode === 'gestures';
+    root.classList.toggle('is-gestures', g);
+    root.dataset.mode = mode;
+    title.textContent = g ? 'Camera: gestures' : 'Camera: body images';
+    gestureHost.hidden = !g;
+    // One source at a time: the other mode's camera or file stops (what it recorded stays).
+    if (g) { if (cam.running) cam.stopRecording(); gestures ??= mountGesturePanel(gestureHost, { analyseGraph: deps.analyseGraph }); }
+    else gestures?.stop();
+  }
+  for (const r of root.querySelectorAll<HTMLInputElement>('input[name="camera-mode"]')) {
+    r.addEventListener('change', () => { if (r.checked) showMode(r.value === 'gestures' ? 'gestures' : 'body'); });
+  }
+  root.dataset.mode = 'body';
+  const openVideoFile = (f: File) => (gesturesShown() && gestures ? gestures.openVideo(f) : cam.openVideo(f));
   const liveTriangle = new LiveTriangle(live);
   const pictureCtx = picture.getContext('2d')!;
   // ---- what the view itself keeps: where the user scrubbed to, and how the plot is shown
@@ -452,7 +482,7 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
     // The page's own drop handler (motion files) must not also take a video.
     ev.preventDefault();
     ev.stopPropagation();
-    void cam.openVideo(f);
+    void openVideoFile(f);
   });
 
   // ---- the whole recording in the page's triangle view
@@ -516,10 +546,11 @@ export function mountCameraPanel(container: HTMLElement, deps: CameraPanelDeps):
     element: root,
     get session() { return cam.session; },
     pipeline: cam,
-    openVideo: (file) => cam.openVideo(file),
-    stop: () => cam.stop(),
+    openVideo: openVideoFile,
+    stop: () => { cam.stop(); gestures?.stop(); },
     destroy() {
       cam.destroy();
+      gestures?.destroy();
       graph.destroy();
       spans?.destroy();
       fullView?.destroy();

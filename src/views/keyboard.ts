@@ -20,7 +20,8 @@ export function bindKeyboard(target: Document, to: KeyTargets): void {
     const type = (t as HTMLInputElement).type;
     if (tag === 'TEXTAREA' || tag === 'SELECT' || t.isContentEditable) return;
     if (tag === 'INPUT' && !['range', 'checkbox', 'radio', 'button'].includes(type)) return;
-    const native = tag === 'INPUT' && type === 'range';
+    // Sliders and radio groups move with the arrow keys themselves.
+    const native = tag === 'INPUT' && (type === 'range' || type === 'radio');
     if (!to.hasClip()) return;
     const a = to.actions;
     let handled = true;

@@ -1,7 +1,7 @@
 /**
  * Keyboard and accessibility: axe-core (the npm package, injected into the page) finds no
  * serious or critical violation on the main views (the demo and its plot, the motion graph,
- * the camera panel running on a fake camera); the motif bars are reached and used by keyboard;
+ * the camera panel running on a fake camera, in both its modes); the motif bars are reached and used by keyboard;
  * `0` resets the plot's zoom wherever the focus is, as + and − zoom.
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
@@ -102,5 +102,30 @@ describe('keyboard and accessibility', () => {
     expect(await seriousViolations(s.page)).toEqual([]);
     await shot(s.page, '52-a11y-camera');
     await s.page.click('[data-testid="camera-stop"]');
+  });
+
+  it('the Gestures mode: chosen, started and its letter strip reached by keyboard; axe-core finds no serious violation', async () => {
+    const mode = s.page.locator('[data-testid="camera-mode-gestures"]');
+    await s.page.locator('[data-testid="camera-mode-body"]').focus();
+    // A radio group: the arrow key moves to (and checks) the other mode.
+    await s.page.keyboard.press('ArrowRight');
+    expect(await mode.isChecked()).toBe(true);
+    await s.page.locator('[data-testid="gesture-start"]').focus();
+    await s.page.keyboard.press('Enter');
+    await s.page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="gesture-panel"]')?.dataset.state === 'live', undefined, { timeout: 60_000, polling: 100 });
+    // The strip is reached with Tab and named.
+    await s.page.locator('[data-testid="gesture-stop"]').focus();
+    let reached = false;
+    for (let k = 0; k < 10 && !reached; k++) {
+      await s.page.keyboard.press('Tab');
+      reached = await s.page.evaluate(() => document.activeElement?.getAttribute('data-testid') === 'gesture-letters');
+    }
+    expect(reached).toBe(true);
+    expect(await s.page.locator('[data-testid="gesture-letters"]').getAttribute('aria-labelledby')).toBe('gesture-letters-label');
+    await s.page.locator('[data-testid="gesture-panel"]').scrollIntoViewIfNeeded();
+    expect(await seriousViolations(s.page)).toEqual([]);
+    await shot(s.page, '53-a11y-gestures');
+    await s.page.click('[data-testid="gesture-stop"]');
+    await s.page.check('[data-testid="camera-mode-body"]');
   });
 });

@@ -1,0 +1,183 @@
+/**
+ * Live gestures end to end in headless Chromium (docs/gestures.md §15): Chromium's fake webcam
+ * plays .y4m files this test renders with the project's Vitruvian model (src/gestures/
+ * vitruvian.ts, painted by src/gestures/paint.ts) over a cluttered background with sensor
+ * noise — the model spelling HELLO in flag semaphore, holding each letter; an empty scene; two
+ * people of different sizes — and the camera panel's Gestures mode must read them: the letter
+ * strip reads HELLO, the empty scene says there is no face and records no state, the two
+ * people are told apart and the larger face is used. A denied camera leaves a clear message
+ * and a usable page. No speed is asserted: the test waits for frames, however long they take.
+ */
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import { HELLO_AT, HELLO_WORD as WORD, CLIP_FPS as FPS, CLIP_WIDTH as W, writeGestureClip, writeHelloClip } from '../../bench/gestureClips';
+import { headBox, renderBody, VITRUVIAN } from '../../src/gestures/vitruvian';
+import { closeSession, openBrowser, shot, type Session } from './browser';
+
+const site = inject('site');
+/** Two people: the larger on the left, the smaller on the right, both at rest. */
+const LARGE = { x: 190, y: 230, head: 64 };
+const SMALL = { x: 480, y: 250, head: 40 };
+
+let work = '';
+const clips = { hello: '', empty: '', two: '' };
+
+beforeAll(() => {
+  work = mkdtempSync(join(tmpdir(), 'pp-gestures-'));
+  clips.hello = join(work, 'hello.y4m');
+  clips.empty = join(work, 'empty.y4m');
+  clips.two = join(work, 'two.y4m');
+  writeHelloClip(clips.hello);
+  writeGestureClip(clips.empty, 2 * FPS, () => undefined);
+  const rest = WORD.at(0);
+  writeGestureClip(clips.two, 2 * FPS, (r) => {
+    renderBody(r, VITRUVIAN, { ...LARGE, ...rest });
+    renderBody(r, VITRUVIAN, { ...SMALL, ...rest });
+  });
+}, 300_000);
+
+afterAll(() => {
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+const fakeCamera = (y4m: string) => ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${y4m}`];
+
+const panelData = (page: Page) => page.evaluate(() => ({ ...document.querySelector<HTMLElement>('[data-testid="gesture-panel"]')!.dataset }));
+
+/** Waits until the gesture panel's data attribute `key` passes `test` (generous: the machine may be loaded). */
+async function waitData(page: Page, key: string, test: string, timeout = 180_000): Promise<void> {
+  await page.waitForFunction(([k, f]) => {
+    const v = document.querySelector<HTMLElement>('[data-testid="gesture-panel"]')?.dataset[k];
+    return v !== undefined && (new Function('v', `return (${f})`) as (v: string) => boolean)(v);
+  }, [key, test] as const, { timeout, polling: 100 });
+}
+
+/** The page in the camera panel's Gestures mode, the webcam on and the reader started. */
+async function startGestures(y4m: string): Promise<Session> {
+  const s = await openBrowser({ width: 1280, height: 900 }, { args: fakeCamera(y4m) });
+  await s.page.goto(site.isolated);
+  await s.page.check('[data-testid="camera-mode-gestures"]');
+  await s.page.click('[data-testid="gesture-start"]');
+  await waitData(s.page, 'ready', 'v === "true"');
+  return s;
+}
+
+describe('the Gestures mode with the fake webcam', () => {
+  it('reads HELLO spelled by the Vitruvian model, with the face box, the ellipses, α⃗ and η⃗ drawn', { timeout: 600_000 }, async () => {
+    const s = await startGestures(clips.hello);
+    const { page } = s;
+    try {
+      // The clip loops and the reader may start in the middle of a word: clear the strip in a
+      // rest after an O (the word's end), then one whole HELLO must be read.
+      await waitData(page, 'frames', 'Number(v) >= 5');
+      await page.waitForFunction(() => {
+        const d = document.querySelector<HTMLElement>('[data-testid="gesture-panel"]')!.dataset;
+        return d.text!.endsWith('O') && d.symbol === 'rest';
+      }, undefined, { timeout: 240_000, polling: 50 });
+      const before = (await panelData(page)).text!;
+      // Whatever was read before the clear was part of HELLO's loop: no letter that is not in it.
+      expect('HELLO'.repeat(4)).toContain(before);
+      await page.click('[data-testid="gesture-clear"]');
+      await waitData(page, 'text', 'v === ""', 10_000);
+      await waitData(page, 'text', 'v.length >= 5', 240_000);
+      const d = await panelData(page);
+      expect(d.text).toBe('HELLO');
+      expect(await page.textContent('[data-testid="gesture-letters"]')).toBe('HELLO');
+      const chips = await page.$$eval('[data-testid="gesture-symbols"] li', (ls) => ls.map((l) => `${l.textContent}${(l as HTMLElement).dataset.mirrored === 'true' ? '*' : ''}`));
+      expect(chips).toEqual(['H', 'E', 'L', 'L', 'O']);
+      expect(await page.isEnabled('[data-testid="gesture-copy"]')).toBe(true);
+      // One face (the model's), found where it was drawn.
+      expect(d.faces).toBe('1');
+      const [fx, fy, fw, fh] = d.face!.split(',').map(Number) as [number, number, number, number];
+      const head = headBox(VITRUVIAN, { ...HELLO_AT, ...WORD.at(0) });
+      expect(Math.abs(fx + fw / 2 - (head.x + head.width / 2))).toBeLessThan(0.25 * head.width);
+      expect(Math.abs(fy + fh / 2 - (head.y + head.height / 2))).toBeLessThan(0.25 * head.height);
+      // The overlay shows the face box, the ellipses and the vectors: its colours are on the canvas.
+      await waitData(page, 'status', 'v === "ok"', 60_000);
+      const colours = await page.evaluate(() => {
+        const c = document.querySelector<HTMLCanvasElement>('[data-testid="gesture-overlay"]')!;
+        const px = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+        const seen = new Set<string>();
+        for (let q = 0; q < px.length; q += 4) if (px[q + 3] === 255) seen.add(`${px[q]},${px[q + 1]},${px[q + 2]}`);
+        return { width: c.width, height: c.height, seen: [...seen] };
+      });
+      expect(colours.width).toBe(W);
+      expect(colours.seen).toEqual(expect.arrayContaining(['40,220,90', '255,210,40', '240,70,200', '60,200,255']));
+      // The live Z/Z* plot of the gesture states has been drawn.
+      expect(Number(d.states)).toBeGreaterThan(10);
+      expect(Number(await page.getAttribute('[data-testid="gesture-live-plot"]', 'data-end'))).toBeGreaterThan(10);
+      await shot(page, 'gestures-hello');
+      const timings = ['fps', 'msFace', 'msSkin', 'msBlobs', 'msParticles', 'msRecogniser', 'msWorker', 'dropped'].map((k) => `${k} ${d[k]}`).join(', ');
+      console.log(`[measure] gestures live ${d.source}: ${timings}`);
+      await page.click('[data-testid="gesture-stop"]');
+      await waitData(page, 'state', 'v === "idle"', 20_000);
+      expect(await page.textContent('[data-testid="gesture-message"]')).toMatch(/Stopped after \d+ frames \(\d+ dropped/);
+      // The text stays after Stop.
+      expect(await page.textContent('[data-testid="gesture-letters"]')).toBe('HELLO');
+      // The motion graph of the gesture states, read in the graph worker: the held signs and
+      // the rest between them are states of their own.
+      await page.click('[data-testid="gesture-graph"]');
+      await page.waitForFunction(() => Number(document.querySelector<HTMLElement>('[data-testid="gesture-graph-result"]')?.dataset.nodes) >= 1, undefined, { timeout: 120_000, polling: 100 });
+      expect(Number(await page.getAttribute('[data-testid="gesture-graph-result"]', 'data-nodes'))).toBeGreaterThanOrEqual(2);
+      expect(await page.textContent('[data-testid="gesture-graph-result"]')).toMatch(/Reading: .* states?/);
+    } finally {
+      await closeSession(s);
+    }
+  });
+
+  it('says there is no face in an empty scene, and the particles wait', { timeout: 600_000 }, async () => {
+    const s = await startGestures(clips.empty);
+    const { page } = s;
+    try {
+      await waitData(page, 'frames', 'Number(v) >= 10');
+      const d = await panelData(page);
+      expect(d.status).toBe('no-face');
+      expect(d.states).toBe('0');
+      expect(d.text).toBe('');
+      expect(await page.textContent('[data-testid="gesture-status"]')).toMatch(/no face in view: the particles wait/);
+      expect(await page.textContent('[data-testid="gesture-reading"]')).toMatch(/wait/);
+    } finally {
+      await closeSession(s);
+    }
+  });
+
+  it('with two people, uses the larger face and says so', { timeout: 600_000 }, async () => {
+    const s = await startGestures(clips.two);
+    const { page } = s;
+    try {
+      await waitData(page, 'faces', 'v === "2"');
+      const d = await panelData(page);
+      expect(await page.textContent('[data-testid="gesture-status"]')).toMatch(/2 faces: using the larger/);
+      const [fx, , fw] = d.face!.split(',').map(Number) as [number, number, number];
+      const large = headBox(VITRUVIAN, { ...LARGE, ...WORD.at(0) });
+      expect(Math.abs(fx + fw / 2 - (large.x + large.width / 2))).toBeLessThan(0.25 * large.width);
+      await shot(page, 'gestures-two-people');
+    } finally {
+      await closeSession(s);
+    }
+  });
+
+  it('a denied camera: a clear message, and the page keeps working', { timeout: 300_000 }, async () => {
+    // No --use-fake-ui-for-media-stream: the permission request is refused.
+    const s = await openBrowser({ width: 1280, height: 900 }, { args: ['--use-fake-device-for-media-stream'] });
+    const { page } = s;
+    try {
+      await page.goto(site.isolated);
+      await page.check('[data-testid="camera-mode-gestures"]');
+      await page.click('[data-testid="gesture-start"]');
+      await waitData(page, 'state', 'v === "denied"', 60_000);
+      expect(await page.textContent('[data-testid="gesture-message"]')).toMatch(/permission was denied/i);
+      // Still usable: the buttons are there, and the body-image mode comes back.
+      expect(await page.isVisible('[data-testid="gesture-start"]')).toBe(true);
+      expect(await page.isEnabled('[data-testid="gesture-video-file"]')).toBe(true);
+      await page.check('[data-testid="camera-mode-body"]');
+      expect(await page.isVisible('[data-testid="camera-start"]')).toBe(true);
+      expect(await page.isVisible('[data-testid="gesture-panel"]')).toBe(false);
+    } finally {
+      await closeSession(s);
+    }
+  });
+});
