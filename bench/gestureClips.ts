@@ -7,6 +7,7 @@
 import { closeSync, openSync, writeSync } from 'node:fs';
 import { y4mFrame, y4mFrameBytes, y4mHeader } from '../src/camera/y4m';
 import { Raster } from '../src/gestures/paint';
+import { semaphorePose } from '../src/gestures/semaphore';
 import { SpelledWord } from '../src/gestures/spelling';
 import { TEMPLATE_BACKGROUND } from '../src/gestures/templates';
 import { renderBody, VITRUVIAN, type Placement } from '../src/gestures/vitruvian';
@@ -54,4 +55,28 @@ export function writeHelloClip(path: string, opts: { cluttered?: boolean; at?: O
   const frames = Math.ceil((HELLO_WORD.durationMs / 1000) * fps);
   const at = opts.at ?? HELLO_AT;
   writeGestureClip(path, frames, (r, k) => renderBody(r, VITRUVIAN, { ...at, ...HELLO_WORD.at((k * 1000) / fps) }), opts);
+}
+
+/**
+ * HELLO, then the letter H seen in a mirror (the frames flipped left to right: a sign that is no
+ * sign itself, read as H mirrored), then the rest: for reading a file, where every frame counts.
+ */
+export function writeHelloMirroredClip(path: string): number {
+  const hello = Math.ceil((HELLO_WORD.durationMs / 1000) * CLIP_FPS);
+  const tail = Math.ceil(1.6 * CLIP_FPS);
+  const H = semaphorePose('H');
+  writeGestureClip(path, hello + 2 * tail, (r, k) => {
+    if (k < hello) renderBody(r, VITRUVIAN, { ...HELLO_AT, ...HELLO_WORD.at((k * 1000) / CLIP_FPS) });
+    else if (k < hello + tail) {
+      renderBody(r, VITRUVIAN, { ...HELLO_AT, right: H.right, left: H.left });
+      flipRows(r);
+    } else renderBody(r, VITRUVIAN, { ...HELLO_AT, ...HELLO_WORD.at(0) });
+  });
+  return hello + 2 * tail;
+}
+
+/** Mirrors a raster left to right (the scene seen in a mirror). */
+function flipRows(r: Raster): void {
+  const px = new Uint32Array(r.rgba.buffer, r.rgba.byteOffset, r.width * r.height);
+  for (let y = 0; y < r.height; y++) px.subarray(y * r.width, (y + 1) * r.width).reverse();
 }

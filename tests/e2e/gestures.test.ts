@@ -5,16 +5,18 @@
  * noise — the model spelling HELLO in flag semaphore, holding each letter; an empty scene; two
  * people of different sizes — and the camera panel's Gestures mode must read them: the letter
  * strip reads HELLO, the empty scene says there is no face and records no state, the two
- * people are told apart and the larger face is used. A denied camera leaves a clear message
- * and a usable page. No speed is asserted: the test waits for frames, however long they take.
+ * people are told apart and the larger face is used. A video file of the same footage (then
+ * an H seen in a mirror) is read frame by frame to exactly HELLO, the mirrored H shown as such.
+ * A denied camera leaves a clear message and a usable page. No speed is asserted: the test waits for frames, however long they take.
  */
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import { HELLO_AT, HELLO_WORD as WORD, CLIP_FPS as FPS, CLIP_WIDTH as W, writeGestureClip, writeHelloClip } from '../../bench/gestureClips';
+import { HELLO_AT, HELLO_WORD as WORD, CLIP_FPS as FPS, CLIP_WIDTH as W, writeGestureClip, writeHelloClip, writeHelloMirroredClip } from '../../bench/gestureClips';
 import { headBox, renderBody, VITRUVIAN } from '../../src/gestures/vitruvian';
+import { writeWebm } from '../webm';
 import { closeSession, openBrowser, shot, type Session } from './browser';
 
 const site = inject('site');
@@ -23,13 +25,16 @@ const LARGE = { x: 190, y: 230, head: 64 };
 const SMALL = { x: 480, y: 250, head: 40 };
 
 let work = '';
-const clips = { hello: '', empty: '', two: '' };
+const clips = { hello: '', empty: '', two: '', mirrored: '' };
+let mirroredFrames = 0;
 
 beforeAll(() => {
   work = mkdtempSync(join(tmpdir(), 'pp-gestures-'));
   clips.hello = join(work, 'hello.y4m');
   clips.empty = join(work, 'empty.y4m');
   clips.two = join(work, 'two.y4m');
+  clips.mirrored = join(work, 'mirrored.y4m');
+  mirroredFrames = writeHelloMirroredClip(clips.mirrored);
   writeHelloClip(clips.hello);
   writeGestureClip(clips.empty, 2 * FPS, () => undefined);
   const rest = WORD.at(0);
@@ -155,6 +160,73 @@ describe('the Gestures mode with the fake webcam', () => {
       const large = headBox(VITRUVIAN, { ...LARGE, ...WORD.at(0) });
       expect(Math.abs(fx + fw / 2 - (large.x + large.width / 2))).toBeLessThan(0.25 * large.width);
       await shot(page, 'gestures-two-people');
+    } finally {
+      await closeSession(s);
+    }
+  });
+
+  it('a video file is read frame by frame: HELLO, and an H seen in a mirror shown as such and not spelled', { timeout: 600_000 }, async () => {
+    const s = await openBrowser({ width: 1280, height: 900 });
+    const { page } = s;
+    try {
+      // The footage, encoded in the page (VP8, WebCodecs) from the .y4m frames and wrapped in WebM.
+      await page.goto(site.isolated);
+      // The .y4m reaches the page as a chosen file (an input of the test's own, outside the app).
+      await page.evaluate(() => {
+        const input = document.createElement('input');
+        input.type = 'file';
+        input.id = 'test-clip';
+        input.hidden = true;
+        document.body.appendChild(input);
+      });
+      await page.setInputFiles('#test-clip', clips.mirrored);
+      const chunks = await page.evaluate(async () => {
+        const input = document.querySelector<HTMLInputElement>('#test-clip')!;
+        const buf = new Uint8Array(await input.files![0]!.arrayBuffer());
+        input.remove();
+        const end = buf.indexOf(10);
+        const header = new TextDecoder().decode(buf.subarray(0, end));
+        const w = Number(/ W(\d+)/.exec(header)![1]), h = Number(/ H(\d+)/.exec(header)![1]), fps = Number(/ F(\d+):1/.exec(header)![1]);
+        const out: { data: string; timestamp: number; key: boolean }[] = [];
+        let failure: unknown = null;
+        const enc = new VideoEncoder({
+          output: (chunk) => {
+            const b = new Uint8Array(chunk.byteLength);
+            chunk.copyTo(b);
+            let bin = '';
+            for (let k = 0; k < b.length; k += 0x8000) bin += String.fromCharCode(...b.subarray(k, k + 0x8000));
+            out.push({ data: btoa(bin), timestamp: chunk.timestamp, key: chunk.type === 'key' });
+          },
+          error: (e) => { failure = e; },
+        });
+        enc.configure({ codec: 'vp8', width: w, height: h, bitrate: 6_000_000, framerate: fps });
+        const bytes = (w * h * 3) / 2;
+        for (let p = end + 1, k = 0; p + 6 + bytes <= buf.length; p += 6 + bytes, k++) {
+          const f = new VideoFrame(buf.subarray(p + 6, p + 6 + bytes), { format: 'I420', codedWidth: w, codedHeight: h, timestamp: Math.round((k * 1e6) / fps), duration: Math.round(1e6 / fps) });
+          enc.encode(f, { keyFrame: k % fps === 0 });
+          f.close();
+          while (enc.encodeQueueSize > 8) await new Promise((r) => setTimeout(r, 5));
+        }
+        await enc.flush();
+        enc.close();
+        if (failure) throw new Error(String(failure));
+        return out;
+      });
+      expect(chunks).toHaveLength(mirroredFrames);
+      const webm = writeWebm(chunks.map((c) => ({ data: new Uint8Array(Buffer.from(c.data, 'base64')), timestamp: c.timestamp, key: c.key })), { width: W, height: 480 });
+      await page.check('[data-testid="camera-mode-gestures"]');
+      await page.setInputFiles('[data-testid="gesture-video-file"]', { name: 'hello-mirrored.webm', mimeType: 'video/webm', buffer: Buffer.from(webm) });
+      await waitData(page, 'videoDone', 'v === "true"', 400_000);
+      const d = await panelData(page);
+      // Every frame of the file was read, none dropped.
+      expect(Number(d.frames)).toBe(mirroredFrames);
+      expect(await page.textContent('[data-testid="gesture-stats"]')).toMatch(/every frame read/);
+      expect(d.text).toBe('HELLO');
+      expect(await page.textContent('[data-testid="gesture-letters"]')).toBe('HELLO');
+      const chips = await page.$$eval('[data-testid="gesture-symbols"] li', (ls) => ls.map((l) => `${l.textContent}${(l as HTMLElement).dataset.mirrored === 'true' ? '*' : ''}`));
+      expect(chips).toEqual(['H', 'E', 'L', 'L', 'O', 'H*']);
+      expect(await page.getAttribute('[data-testid="gesture-symbols"] li:last-child', 'aria-label')).toBe('letter H, mirrored');
+      await shot(page, 'gestures-file-mirrored');
     } finally {
       await closeSession(s);
     }
