@@ -14,10 +14,11 @@ const L = GESTURE_STATE_LENGTH;
 
 /**
  * Z levels that play the roles of the mocap thresholds for gesture states (docs/gestures.md
- * §16): one held sign seen twice has Z ≥ 0.99 (pixel noise), the closest two signs of the
- * alphabet Z = 0.92, so "proximate" is 0.96; a pose is symmetric when Z*_ii ≥ 0.96.
+ * §16). On the rendered HELLO footage the states of one held sign have Z ≥ 0.965 with each
+ * other and those of different signs Z ≤ 0.77; the closest two signs of the alphabet have
+ * Z = 0.92. So "proximate" and "one cluster" are 0.94, "still" 0.96, symmetric Z*_ii ≥ 0.95.
  */
-export const GESTURE_GRAPH_LEVELS = Object.freeze({ proximity: 0.96, symmetric: 0.96, stillness: 0.99, cluster: 0.95 });
+export const GESTURE_GRAPH_LEVELS = Object.freeze({ proximity: 0.94, symmetric: 0.95, stillness: 0.96, cluster: 0.94 });
 export const GESTURE_WINDOW_MAX = 900;
 /** Frames a recording's motion graph is read on at most; longer recordings are sampled evenly. */
 export const GESTURE_GRAPH_FRAMES = 900;
