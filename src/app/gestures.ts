@@ -15,7 +15,7 @@
 import type { WorkerLike } from '../lib/workerClient';
 import { isAbortError } from '../lib/workerClient';
 import { InFlight, LivePump, processSize, pumpFrames } from '../camera/pump';
-import { openVideoFrames, type VideoFrames } from '../camera/videoFile';
+import { notAVideo, openVideoFrames, undecodableVideo, type VideoFrames } from '../camera/videoFile';
 import { FrameCallbacks, VideoGrabber } from '../camera/videoGrab';
 import { EventHub } from '../lib/events';
 import { describeCameraError, NO_CAMERA_ACCESS, openWebcam, stopStream, webcamAvailable } from '../camera/webcam';
@@ -239,9 +239,10 @@ export class LiveGestures {
   /** Reads a video file, every frame in order (the hold times run on the file's own clock). */
   async openVideo(file: File): Promise<void> {
     this.stop();
-    if (file.type && !file.type.startsWith('video/')) {
+    const notVideo = notAVideo(file);
+    if (notVideo) {
       this.setState('error');
-      this.say(`${file.name}: not a video file (${file.type}). Open an mp4 or webm.`, true);
+      this.say(notVideo, true);
       return;
     }
     const run = this.run.signal;
@@ -254,7 +255,7 @@ export class LiveGestures {
     } catch (e) {
       if (run.aborted) return;
       this.setState('error');
-      this.say(`${file.name}: this browser cannot decode the video (${errorText(e)}). Try a webm (VP8/VP9) or an H.264 mp4.`, true);
+      this.say(undecodableVideo(file.name, e), true);
       return;
     }
     if (run.aborted) { source.close(); return; }

@@ -22,7 +22,7 @@ import { InFlight, LivePump, processSize, pumpFrames } from './pump';
 import { recordingStem } from './recording';
 import { MaskSession } from './session';
 import { PipelineStats } from './stats';
-import { openVideoFrames, type VideoFrames } from './videoFile';
+import { notAVideo, openVideoFrames, undecodableVideo, type VideoFrames } from './videoFile';
 import { FrameCallbacks, VideoGrabber } from './videoGrab';
 import { EventHub } from '../lib/events';
 import { spreadIndices } from './videoTrack';
@@ -278,9 +278,10 @@ export class CameraPipeline {
   /** Analyses a video file, every frame in order. */
   async openVideo(file: File): Promise<void> {
     this.stop();
-    if (file.type && !file.type.startsWith('video/')) {
+    const notVideo = notAVideo(file);
+    if (notVideo) {
       this.setState('error');
-      this.say(`${file.name}: not a video file (${file.type}). Open an mp4 or webm.`, true);
+      this.say(notVideo, true);
       return;
     }
     const run = this.run.signal;
@@ -298,7 +299,7 @@ export class CameraPipeline {
     } catch (e) {
       if (run.aborted) return;
       this.setState('error');
-      this.say(`${file.name}: this browser cannot decode the video (${(e as Error).message}). Try a webm (VP8/VP9) or an H.264 mp4.`, true);
+      this.say(undecodableVideo(file.name, e), true);
       return;
     }
     if (run.aborted) { source.close(); return; }

@@ -60,3 +60,12 @@ export function rasterWindow(view: WindowView, lut: ColourLut, out: Uint32Array)
     out[p] = lut.word(view.ringZ[k]!, view.ringZs[k]!);
   }
 }
+
+/** Z and Z* of frames i, j (either order) inside the window; null outside it. */
+export function windowPairOf(view: WindowView, i: number, j: number): { z: number; zStar: number } | null {
+  if (i > j) [i, j] = [j, i];
+  const W = view.window;
+  if (i < 0 || j > view.end || j - i >= W) return null;
+  const k = (j % W) * W + (i % W);
+  return { z: view.ringZ[k]!, zStar: view.ringZs[k]! };
+}

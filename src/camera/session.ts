@@ -11,6 +11,7 @@
 import type { TileRequest } from '../similarity/tile';
 import type { MasksKernel } from './masksKernel';
 import { unpackGrid } from './overlap';
+import { windowPairOf } from './raster';
 
 export interface FrameInfo {
   /** Seconds since the session started. */
@@ -159,10 +160,7 @@ export class MaskSession {
 
   /** Z and Z* of frames i ≤ j inside the shown window; null outside it. */
   windowPair(i: number, j: number): { z: number; zStar: number } | null {
-    if (i > j) [i, j] = [j, i];
-    if (i < 0 || j > this.ringEnd || j - i >= this.win) return null;
-    const k = (j % this.win) * this.win + (i % this.win);
-    return { z: this.ringZ[k]!, zStar: this.ringZs[k]! };
+    return windowPairOf(this.windowView(), i, j);
   }
 
   /** The ring and its geometry, for the raster. */

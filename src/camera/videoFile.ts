@@ -213,3 +213,14 @@ function seek(video: HTMLVideoElement, t: number): Promise<void> {
 
 /** How long after 'seeked' the seeking reader waits for the new frame to be presented. */
 const SEEK_FRAME_GRACE_MS = 250;
+
+/** Why a chosen file is not opened as a video (its type says it is something else), or null. */
+export function notAVideo(file: File): string | null {
+  return file.type && !file.type.startsWith('video/') ? `${file.name}: not a video file (${file.type}). Open an mp4 or webm.` : null;
+}
+
+/** What to tell the user when the browser cannot decode a file. */
+export function undecodableVideo(name: string, e: unknown): string {
+  const why = (e instanceof Error ? e.message : String(e)).split('\n')[0];
+  return `${name}: this browser cannot decode the video (${why}). Try a webm (VP8/VP9) or an H.264 mp4.`;
+}

@@ -5,7 +5,7 @@
  * camera's body images use (src/camera/raster.ts), so the camera's live triangle draws it.
  * Appending frame f computes one row: Z_fj and Z*_fj for the j of the window before it.
  */
-import type { WindowView } from '../camera/raster';
+import { windowPairOf, type WindowView } from '../camera/raster';
 import { bodyImageInput } from '../camera/graph';
 import type { MotionInput } from '../graph';
 import { GESTURE_STATE_LENGTH, gestureSimilarity, mirrorGestureState } from './particles';
@@ -128,10 +128,7 @@ export class GestureRecording {
 
   /** Z and Z* of frames i, j inside the shown window; null outside it. */
   windowPair(i: number, j: number): { z: number; zStar: number } | null {
-    if (i > j) [i, j] = [j, i];
-    if (i < 0 || j > this.ringEnd || j - i >= this.win) return null;
-    const k = (j % this.win) * this.win + (i % this.win);
-    return { z: this.ringZ[k]!, zStar: this.ringZs[k]! };
+    return windowPairOf(this.windowView(), i, j);
   }
 
   /** Frames a second so far (from the frame times). */
