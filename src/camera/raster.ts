@@ -104,3 +104,12 @@ export function autoContrastZHalf(view: WindowView): number | null {
   if (median < AUTO_Z_HALF_MIN) return null;
   return Math.min(AUTO_Z_HALF_MAX, median);
 }
+
+/** Z and Z* of frames i, j (either order) inside the window; null outside it. */
+export function windowPairOf(view: WindowView, i: number, j: number): { z: number; zStar: number } | null {
+  if (i > j) [i, j] = [j, i];
+  const W = view.window;
+  if (i < 0 || j > view.end || j - i >= W) return null;
+  const k = (j % W) * W + (i % W);
+  return { z: view.ringZ[k]!, zStar: view.ringZs[k]! };
+}

@@ -30,13 +30,21 @@ export interface CameraGraphOptions {
   onPick?: (s: RecordingSpans, k: number) => void;
   /** The exports' file stem. */
   stem: () => string;
-  /** A graph was read (again) from this recording. */
+  /** A graph was read (again) from this recording of body images (not from gesture states). */
   onAnalysis?: (a: MotionAnalysis, session: MaskSession) => void;
+  /** The thresholds the analysis starts from (default: the body images' levels, docs/camera.md §7). */
+  thresholds?: Partial<GraphThresholds>;
+}
+
+/** A recording that builds its own analysis input (the gesture states, docs/gestures.md §16). */
+export interface GraphableRecording {
+  readonly length: number;
+  graphInput(): MotionInput;
 }
 
 export interface CameraGraph {
   /** Reads the recording's graph (again); resolves when it is drawn, failed or was superseded. */
-  read(session: MaskSession | null): Promise<void>;
+  read(session: MaskSession | GraphableRecording | null): Promise<void>;
   destroy(): void;
 }
 
@@ -57,7 +65,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
   const status = host.querySelector<HTMLParagraphElement>('.cam-graph-status')!;
   const viewHost = host.querySelector<HTMLDivElement>('.cam-graph-view')!;
   const exportsRow = host.querySelector<HTMLDivElement>('.cam-graph-exports')!;
-  let thresholds: GraphThresholds = { ...DEFAULT_THRESHOLDS, ...maskThresholds() };
+  let thresholds: GraphThresholds = { ...DEFAULT_THRESHOLDS, ...(opts.thresholds ?? maskThresholds()) };
   let view: GraphView | null = null;
   let input: MotionInput | null = null;
   let analysis: MotionAnalysis | null = null;
@@ -130,8 +138,13 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
       // Let the message paint before the recording's matrices are read on this thread.
       await new Promise((r) => setTimeout(r, 30));
       try {
-        input = recordingGraphInput(session);
-        readFrom = session;
+        if ('graphInput' in session) {
+          input = session.graphInput();
+          readFrom = null;
+        } else {
+          input = recordingGraphInput(session);
+          readFrom = session;
+        }
       } catch (e) {
         status.textContent = `The motion graph could not be read: ${e instanceof Error ? e.message : String(e)}`;
         return;
