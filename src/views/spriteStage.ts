@@ -56,6 +56,8 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
       <label title="Length scale ℓ of the Markov weights, β_m = 1/ℓ²">β_m length (px) <input name="lengthScale" inputmode="decimal" size="5" data-testid="sprite-beta"></label>
       <label>seed <input name="seed" inputmode="numeric" size="4" value="1" data-testid="sprite-seed"></label>
       <label class="check"><input type="checkbox" name="random" data-testid="sprite-random"> random walk</label>
+      <label title="How fast the walk is played: 1× is the recording's own rate">speed
+        <select name="speed" data-testid="sprite-speed"><option value="1" selected>1×</option><option value="2">2×</option><option value="4">4×</option><option value="8">8×</option></select></label>
       <button type="submit" class="primary" data-testid="sprite-go">Go</button>
       <button type="button" data-testid="sprite-stop" disabled>Stop</button>
     </form>
@@ -152,10 +154,12 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
     setState('walking');
     delete host.dataset.reached;
     const t0 = performance.now();
+    // The walk is computed whole before it plays: the speed only changes how fast it is shown.
+    const speed = Number((form.elements.namedItem('speed') as HTMLSelectElement).value) || 1;
     let shownUpTo = -1;
     const n = w.frames.length;
     const tick = () => {
-      const k = Math.min(n - 1, Math.floor(((performance.now() - t0) / 1000) * fps));
+      const k = Math.min(n - 1, Math.floor(((performance.now() - t0) / 1000) * fps * speed));
       for (let i = shownUpTo + 1; i <= k; i++) trail.push(w.xy[2 * i]!, w.xy[2 * i + 1]!);
       shownUpTo = k;
       at = [w.xy[2 * k]!, w.xy[2 * k + 1]!];

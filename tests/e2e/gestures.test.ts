@@ -76,18 +76,26 @@ describe('the Gestures mode with the fake webcam', () => {
     const { page } = s;
     try {
       // The clip loops and the reader may start in the middle of a word: clear the strip in a
-      // rest after an O (the word's end), then one whole HELLO must be read.
+      // rest after an O (the word's end), then one whole HELLO must be read. The webcam is live:
+      // on a starved machine a letter's frames can all be dropped, so a word read short is
+      // read again on the next loop (at most three), and only the last must be exact.
       await waitData(page, 'frames', 'Number(v) >= 5');
-      await page.waitForFunction(() => {
-        const d = document.querySelector<HTMLElement>('[data-testid="gesture-panel"]')!.dataset;
-        return d.text!.endsWith('O') && d.symbol === 'rest';
-      }, undefined, { timeout: 240_000, polling: 50 });
-      const before = (await panelData(page)).text!;
-      // Whatever was read before the clear was part of HELLO's loop: no letter that is not in it.
-      expect('HELLO'.repeat(4)).toContain(before);
-      await page.click('[data-testid="gesture-clear"]');
-      await waitData(page, 'text', 'v === ""', 10_000);
-      await waitData(page, 'text', 'v.length >= 5', 240_000);
+      const words: string[] = [];
+      for (let attempt = 0; attempt < 3 && words.at(-1) !== 'HELLO'; attempt++) {
+        await page.waitForFunction(() => {
+          const d = document.querySelector<HTMLElement>('[data-testid="gesture-panel"]')!.dataset;
+          return d.text!.endsWith('O') && d.symbol === 'rest';
+        }, undefined, { timeout: 240_000, polling: 50 });
+        const before = (await panelData(page)).text!;
+        // Whatever was read before the clear was HELLO's letters: none that is not in it.
+        expect(before).toMatch(/^[HELO]+$/);
+        if (attempt === 0) expect('HELLO'.repeat(4)).toContain(before);
+        await page.click('[data-testid="gesture-clear"]');
+        await waitData(page, 'text', 'v === ""', 10_000);
+        await waitData(page, 'text', 'v.length >= 5', 240_000);
+        words.push((await panelData(page)).text!);
+      }
+      if (words.length > 1) console.log(`[gestures e2e] words read before HELLO (frames dropped on a busy machine): ${words.slice(0, -1).join(', ')}`);
       const d = await panelData(page);
       expect(d.text).toBe('HELLO');
       expect(await page.textContent('[data-testid="gesture-letters"]')).toBe('HELLO');

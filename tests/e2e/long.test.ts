@@ -5,16 +5,15 @@
  * asserted is memory, which does not depend on the machine's speed.
  */
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
-import { mkdtempSync, statSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { existsSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
-import { synthesize } from '../../src/mocap/synth';
+import { LONG_FPS, LONG_FRAMES } from './longClip';
 import { closeSession, openDemoPage, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { changedShare } from './pixels';
 
 const site = inject('site');
-const FRAMES = 100_000;
-const FPS = 120;
+const FRAMES = LONG_FRAMES;
+const FPS = LONG_FPS;
 
 /** Memory of the page and its workers (the agent cluster), as the browser itself counts it. */
 async function pageMemory(s: Session): Promise<number> {
@@ -25,20 +24,28 @@ async function pageMemory(s: Session): Promise<number> {
 }
 
 let s: Session;
-const dir = mkdtempSync(join(tmpdir(), 'pp-long-'));
+const dir = inject('longClip');
 const files = { asf: join(dir, 'long.asf'), amc: join(dir, 'long_01.amc') };
+
+/** Waits for the e2e setup's process to finish writing the clip (tests/e2e/longClip.ts). */
+async function clipWritten(timeoutMs: number): Promise<number> {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    if (existsSync(join(dir, 'error.json'))) throw new Error(`the long clip was not synthesised: ${readFileSync(join(dir, 'error.json'), 'utf8')}`);
+    if (existsSync(join(dir, 'done.json'))) return (JSON.parse(readFileSync(join(dir, 'done.json'), 'utf8')) as { ms: number }).ms;
+    if (Date.now() > end) throw new Error(`the long clip was not written in ${timeoutMs} ms (${dir})`);
+    await new Promise((r) => setTimeout(r, 200));
+  }
+}
 
 beforeAll(async () => {
   const t0 = Date.now();
-  const synth = synthesize('walking', { duration: FRAMES / FPS, fps: FPS });
-  expect(synth.nFrames).toBe(FRAMES);
-  writeFileSync(files.asf, synth.asf);
-  writeFileSync(files.amc, synth.amc);
-  console.log(`[measure] synthesising ${FRAMES} frames of walking (${(statSync(files.amc).size / 1e6).toFixed(0)} MB AMC): ${Date.now() - t0} ms`);
+  const ms = await clipWritten(600_000);
+  console.log(`[measure] synthesising ${FRAMES} frames of walking (${(statSync(files.amc).size / 1e6).toFixed(0)} MB AMC): ${ms} ms, in the setup's own process (waited ${Date.now() - t0} ms for it)`);
   s = await openDemoPage(site.isolated, { width: 1280, height: 720 });
-});
+}, 900_000);
 
-afterAll(() => closeSession(s, dir));
+afterAll(() => closeSession(s));
 
 it('loads a 100,000-frame clip, shows the whole overview, zooms to single frames, in under 1 GB', async () => {
   // Cross-origin isolation is what lets the page measure its own memory (and share the pool's).

@@ -5,7 +5,7 @@
  * static host) and hands the URLs to the tests through `inject('site')`.
  * PP_E2E_NO_BUILD=1 serves the existing dist/ instead (for quick reruns after `npm run build`).
  */
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -17,10 +17,18 @@ declare module 'vitest' {
   export interface ProvidedContext {
     /** The two servers' URLs, and the built site's folder (for servers a test starts itself). */
     site: { isolated: string; plain: string; dist: string };
+    /** The folder where tests/e2e/longClip.ts writes the long test's clip (done.json when it is there). */
+    longClip: string;
   }
 }
 
 export default async function setup(project: TestProject): Promise<() => Promise<void>> {
+  // The 100,000-frame clip of long.test.ts is synthesised in its own process while the site builds.
+  const longClip = mkdtempSync(join(tmpdir(), 'pp-long-'));
+  const synth = spawn(process.execPath, [join(PROJECT_ROOT, 'node_modules', 'tsx', 'dist', 'cli.mjs'), join(PROJECT_ROOT, 'tests', 'e2e', 'longClip.ts')], {
+    cwd: PROJECT_ROOT, stdio: ['ignore', 'ignore', 'inherit'], env: { ...process.env, PP_LONG_CLIP_DIR: longClip },
+  });
+  project.provide('longClip', longClip);
   let dist = join(PROJECT_ROOT, 'dist');
   let scratch: string | null = null;
   if (!process.env.PP_E2E_NO_BUILD || !existsSync(join(dist, 'index.html'))) {
@@ -37,6 +45,8 @@ export default async function setup(project: TestProject): Promise<() => Promise
   const plain = await serveStatic(dist, { base: '/some/sub/path/' });
   project.provide('site', { isolated: isolated.url, plain: plain.url, dist });
   return async () => {
+    if (synth.exitCode === null) synth.kill('SIGTERM');
+    rmSync(longClip, { recursive: true, force: true });
     await isolated.close();
     await plain.close();
     if (scratch) rmSync(scratch, { recursive: true, force: true });

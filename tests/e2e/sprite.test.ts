@@ -61,6 +61,8 @@ it('walks the recording’s body images to a typed target and to a clicked one',
   await page.waitForFunction(() => /^Ready: \d+ paths/.test(document.querySelector('[data-testid="sprite-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 100 });
   console.log(`[sprite e2e] ${await page.textContent('[data-testid="sprite-status"]')}`);
 
+  // The walk is computed before it plays; played 8× faster, it ends the same.
+  await page.selectOption('[data-testid="sprite-speed"]', '8');
   // ---- a target typed into the form: half a picture to the right of the start
   const typed = PERF.width / 2;
   await page.fill('[data-testid="sprite-x"]', String(typed));
