@@ -1,52 +1,37 @@
 /**
  * Live gestures end to end in headless Chromium (docs/gestures.md §15): Chromium's fake webcam
- * plays .y4m files this test renders with the project's Vitruvian model (src/gestures/
- * vitruvian.ts, painted by src/gestures/paint.ts) over a cluttered background with sensor
- * noise — the model spelling HELLO in flag semaphore, holding each letter; an empty scene; two
+ * plays .y4m files rendered with the project's Vitruvian model (src/gestures/vitruvian.ts,
+ * painted by src/gestures/paint.ts; written by tests/e2e/fixtureClips.ts) on a plain wall with
+ * sensor noise (clutter is covered by the Node session test and the gestures bench) — the model spelling HELLO in flag semaphore, holding each letter; an empty scene; two
  * people of different sizes — and the camera panel's Gestures mode must read them: the letter
  * strip reads HELLO, the empty scene says there is no face and records no state, the two
  * people are told apart and the larger face is used. A video file of the same footage (then
  * an H seen in a mirror) is read frame by frame to exactly HELLO, the mirrored H shown as such.
  * A denied camera leaves a clear message and a usable page. No speed is asserted: the test waits for frames, however long they take.
  */
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import { HELLO_AT, HELLO_WORD as WORD, CLIP_FPS as FPS, CLIP_WIDTH as W, writeGestureClip, writeHelloClip, writeHelloMirroredClip } from '../../bench/gestureClips';
-import { headBox, renderBody, VITRUVIAN } from '../../src/gestures/vitruvian';
+import { beforeAll, describe, expect, inject, it } from 'vitest';
+import { HELLO_AT, HELLO_WORD as WORD, CLIP_WIDTH as W } from '../../bench/gestureClips';
+import { headBox, VITRUVIAN } from '../../src/gestures/vitruvian';
 import { writeWebm } from '../webm';
 import { closeSession, openBrowser, shot, type Session } from './browser';
+import { fixtureClipsReady, TWO_PEOPLE } from './fixtureClips';
 
 const site = inject('site');
-/** Two people: the larger on the left, the smaller on the right, both at rest. */
-const LARGE = { x: 190, y: 230, head: 64 };
-const SMALL = { x: 480, y: 250, head: 40 };
+const { large: LARGE } = TWO_PEOPLE;
 
-let work = '';
-const clips = { hello: '', empty: '', two: '', mirrored: '' };
+let clips = { hello: '', empty: '', two: '', mirrored: '' };
 let mirroredFrames = 0;
 
-beforeAll(() => {
-  work = mkdtempSync(join(tmpdir(), 'pp-gestures-'));
-  clips.hello = join(work, 'hello.y4m');
-  clips.empty = join(work, 'empty.y4m');
-  clips.two = join(work, 'two.y4m');
-  clips.mirrored = join(work, 'mirrored.y4m');
-  mirroredFrames = writeHelloMirroredClip(clips.mirrored);
-  writeHelloClip(clips.hello);
-  writeGestureClip(clips.empty, 2 * FPS, () => undefined);
-  const rest = WORD.at(0);
-  writeGestureClip(clips.two, 2 * FPS, (r) => {
-    renderBody(r, VITRUVIAN, { ...LARGE, ...rest });
-    renderBody(r, VITRUVIAN, { ...SMALL, ...rest });
-  });
-}, 300_000);
-
-afterAll(() => {
-  if (work) rmSync(work, { recursive: true, force: true });
-});
+// The clips are rendered by the e2e setup's own process while the site builds (tests/e2e/fixtureClips.ts).
+beforeAll(async () => {
+  const dir = join(inject('fixtureClips'), 'gestures');
+  const done = await fixtureClipsReady(inject('fixtureClips'), 'gestures', 600_000);
+  console.log(`[gestures e2e] clips rendered in ${done.ms} ms in the setup's process (the test waited ${done.waited} ms)`);
+  clips = { hello: join(dir, 'hello.y4m'), empty: join(dir, 'empty.y4m'), two: join(dir, 'two.y4m'), mirrored: join(dir, 'mirrored.y4m') };
+  mirroredFrames = done.mirroredFrames!;
+}, 900_000);
 
 const fakeCamera = (y4m: string) => ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${y4m}`];
 

@@ -5,9 +5,9 @@
  * asserted is memory, which does not depend on the machine's speed.
  */
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
-import { existsSync, readFileSync, statSync } from 'node:fs';
+import { statSync } from 'node:fs';
 import { join } from 'node:path';
-import { LONG_FPS, LONG_FRAMES } from './longClip';
+import { fixtureClipsReady, LONG_FPS, LONG_FRAMES } from './fixtureClips';
 import { closeSession, openDemoPage, plotPixels, shot, waitPlotComplete, waitStatus, type Session } from './browser';
 import { changedShare } from './pixels';
 
@@ -24,24 +24,12 @@ async function pageMemory(s: Session): Promise<number> {
 }
 
 let s: Session;
-const dir = inject('longClip');
+const dir = join(inject('fixtureClips'), 'long');
 const files = { asf: join(dir, 'long.asf'), amc: join(dir, 'long_01.amc') };
 
-/** Waits for the e2e setup's process to finish writing the clip (tests/e2e/longClip.ts). */
-async function clipWritten(timeoutMs: number): Promise<number> {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    if (existsSync(join(dir, 'error.json'))) throw new Error(`the long clip was not synthesised: ${readFileSync(join(dir, 'error.json'), 'utf8')}`);
-    if (existsSync(join(dir, 'done.json'))) return (JSON.parse(readFileSync(join(dir, 'done.json'), 'utf8')) as { ms: number }).ms;
-    if (Date.now() > end) throw new Error(`the long clip was not written in ${timeoutMs} ms (${dir})`);
-    await new Promise((r) => setTimeout(r, 200));
-  }
-}
-
 beforeAll(async () => {
-  const t0 = Date.now();
-  const ms = await clipWritten(600_000);
-  console.log(`[measure] synthesising ${FRAMES} frames of walking (${(statSync(files.amc).size / 1e6).toFixed(0)} MB AMC): ${ms} ms, in the setup's own process (waited ${Date.now() - t0} ms for it)`);
+  const done = await fixtureClipsReady(inject('fixtureClips'), 'long', 600_000);
+  console.log(`[measure] synthesising ${FRAMES} frames of walking (${(statSync(files.amc).size / 1e6).toFixed(0)} MB AMC): ${done.ms} ms, in the e2e setup's own process (the test waited ${done.waited} ms for it)`);
   s = await openDemoPage(site.isolated, { width: 1280, height: 720 });
 }, 900_000);
 

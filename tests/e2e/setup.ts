@@ -17,18 +17,19 @@ declare module 'vitest' {
   export interface ProvidedContext {
     /** The two servers' URLs, and the built site's folder (for servers a test starts itself). */
     site: { isolated: string; plain: string; dist: string };
-    /** The folder where tests/e2e/longClip.ts writes the long test's clip (done.json when it is there). */
-    longClip: string;
+    /** The folder where tests/e2e/fixtureClips.ts writes the clips some tests play. */
+    fixtureClips: string;
   }
 }
 
 export default async function setup(project: TestProject): Promise<() => Promise<void>> {
-  // The 100,000-frame clip of long.test.ts is synthesised in its own process while the site builds.
-  const longClip = mkdtempSync(join(tmpdir(), 'pp-long-'));
-  const synth = spawn(process.execPath, [join(PROJECT_ROOT, 'node_modules', 'tsx', 'dist', 'cli.mjs'), join(PROJECT_ROOT, 'tests', 'e2e', 'longClip.ts')], {
-    cwd: PROJECT_ROOT, stdio: ['ignore', 'ignore', 'inherit'], env: { ...process.env, PP_LONG_CLIP_DIR: longClip },
+  // The clips of the gestures and long tests are rendered in their own process while the site
+  // builds (tests/e2e/fixtureClips.ts).
+  const fixtureClips = mkdtempSync(join(tmpdir(), 'pp-clips-'));
+  const clipWriter = spawn(process.execPath, [join(PROJECT_ROOT, 'node_modules', 'tsx', 'dist', 'cli.mjs'), join(PROJECT_ROOT, 'tests', 'e2e', 'fixtureClips.ts')], {
+    cwd: PROJECT_ROOT, stdio: ['ignore', 'ignore', 'inherit'], env: { ...process.env, PP_FIXTURE_CLIPS_DIR: fixtureClips },
   });
-  project.provide('longClip', longClip);
+  project.provide('fixtureClips', fixtureClips);
   let dist = join(PROJECT_ROOT, 'dist');
   let scratch: string | null = null;
   if (!process.env.PP_E2E_NO_BUILD || !existsSync(join(dist, 'index.html'))) {
@@ -45,8 +46,8 @@ export default async function setup(project: TestProject): Promise<() => Promise
   const plain = await serveStatic(dist, { base: '/some/sub/path/' });
   project.provide('site', { isolated: isolated.url, plain: plain.url, dist });
   return async () => {
-    if (synth.exitCode === null) synth.kill('SIGTERM');
-    rmSync(longClip, { recursive: true, force: true });
+    if (clipWriter.exitCode === null) clipWriter.kill('SIGTERM');
+    rmSync(fixtureClips, { recursive: true, force: true });
     await isolated.close();
     await plain.close();
     if (scratch) rmSync(scratch, { recursive: true, force: true });
