@@ -7,7 +7,7 @@
  */
 import { execFileSync, spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { setPriority, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { TestProject } from 'vitest/node';
 import { PROJECT_ROOT } from '../dataDir';
@@ -29,6 +29,11 @@ export default async function setup(project: TestProject): Promise<() => Promise
   const clipWriter = spawn(process.execPath, [join(PROJECT_ROOT, 'node_modules', 'tsx', 'dist', 'cli.mjs'), join(PROJECT_ROOT, 'tests', 'e2e', 'fixtureClips.ts')], {
     cwd: PROJECT_ROOT, stdio: ['ignore', 'ignore', 'inherit'], env: { ...process.env, PP_FIXTURE_CLIPS_DIR: fixtureClips },
   });
+  // At the lowest priority: it has until its tests start, and the tests before them play video
+  // in real time.
+  if (clipWriter.pid !== undefined) {
+    try { setPriority(clipWriter.pid, 19); } catch { /* not allowed here: it runs at normal priority */ }
+  }
   project.provide('fixtureClips', fixtureClips);
   let dist = join(PROJECT_ROOT, 'dist');
   let scratch: string | null = null;
