@@ -12,6 +12,7 @@ import type { GestureReply, GestureRequest } from './messages';
 import type { GesturesCv } from './opencvGestures';
 import { gestureOverlay } from './overlay';
 import { GestureSession } from './session';
+import { shippedSemaphoreTemplates } from './templates';
 
 type Post = (reply: GestureReply, transfer?: Transferable[]) => void;
 type Init = Extract<GestureRequest, { type: 'gesture-init' }>;
@@ -62,7 +63,8 @@ export class GestureHost {
     const { cv } = await this.loadCv();
     this.session?.delete();
     this.session = null;
-    const session = new GestureSession(cv, loadFaceCascade(cv, new Uint8Array(m.cascade)), m.width, m.height);
+    // The default pipeline's templates were rendered ahead of time (docs/gestures.md §13).
+    const session = new GestureSession(cv, loadFaceCascade(cv, new Uint8Array(m.cascade)), m.width, m.height, {}, {}, shippedSemaphoreTemplates());
     this.session = session;
     this.post({ type: 'gesture-ready', id: m.id, width: m.width, height: m.height, templates: session.templates.length, ms: performance.now() - t0 });
   }

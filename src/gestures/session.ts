@@ -9,11 +9,7 @@ import type { CascadeClassifier, GesturesCv as Cv } from './opencvGestures';
 import { GesturePipeline, type GestureFrame, type GesturePipelineOptions } from './pipeline';
 import { SemaphoreRecogniser, type RecogniserOptions, type RecogniserUpdate, type SemaphoreEvent } from './recogniser';
 import { spellSemaphore } from './semaphore';
-import { buildSemaphoreTemplates, type SemaphoreTemplate } from './templates';
-
-/** Template renders need room for the raised arms: at least this size, whatever the camera's. */
-const TEMPLATE_WIDTH = 640;
-const TEMPLATE_HEIGHT = 480;
+import { buildSemaphoreTemplates, SHIPPED_TEMPLATE_OPTIONS, SHIPPED_TEMPLATE_SIZE, type SemaphoreTemplate } from './templates';
 
 export interface GestureStep {
   frame: GestureFrame;
@@ -27,12 +23,20 @@ export class GestureSession {
   readonly templates: readonly SemaphoreTemplate[];
   readonly recogniser: SemaphoreRecogniser;
 
-  constructor(cv: Cv, classifier: CascadeClassifier, width: number, height: number, options: Partial<GesturePipelineOptions> = {}, recogniser: Partial<RecogniserOptions> = {}) {
-    const renderer = new GesturePipeline(cv, classifier, TEMPLATE_WIDTH, TEMPLATE_HEIGHT, { ...options, detectEveryFrame: true });
-    try {
-      this.templates = buildSemaphoreTemplates(renderer);
-    } finally {
-      renderer.delete();
+  /**
+   * `templates`, when given, are used as they are (the shipped ones, for the default
+   * pipeline); otherwise they are rendered here through a pipeline with these options.
+   */
+  constructor(cv: Cv, classifier: CascadeClassifier, width: number, height: number, options: Partial<GesturePipelineOptions> = {}, recogniser: Partial<RecogniserOptions> = {}, templates?: readonly SemaphoreTemplate[]) {
+    if (templates) {
+      this.templates = templates;
+    } else {
+      const renderer = new GesturePipeline(cv, classifier, SHIPPED_TEMPLATE_SIZE.width, SHIPPED_TEMPLATE_SIZE.height, { ...options, ...SHIPPED_TEMPLATE_OPTIONS });
+      try {
+        this.templates = buildSemaphoreTemplates(renderer);
+      } finally {
+        renderer.delete();
+      }
     }
     this.pipeline = new GesturePipeline(cv, classifier, width, height, options);
     this.recogniser = new SemaphoreRecogniser(this.templates, recogniser);

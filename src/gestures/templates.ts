@@ -4,7 +4,8 @@
  * (face detection included), so that templates and live states share every step.
  */
 import { GESTURE_STATE_LENGTH, mirrorGestureState } from './particles';
-import type { GesturePipeline } from './pipeline';
+import type { GesturePipeline, GesturePipelineOptions } from './pipeline';
+import shipped from './semaphoreTemplates.json';
 import { Raster, type Rgb } from './paint';
 import { SEMAPHORE, type SemaphoreSymbol } from './semaphore';
 import { bodyExtent, renderBody, VITRUVIAN, type BodyModel } from './vitruvian';
@@ -15,6 +16,14 @@ export interface SemaphoreTemplate {
   /** Ψ* of the template: a frame near it is this symbol seen in a mirror. */
   mirrored: Float64Array;
 }
+
+/**
+ * Template renders need room for the raised arms: this size, whatever the camera's. The
+ * shipped templates are the renders of a pipeline of this size with these options (and the
+ * defaults otherwise).
+ */
+export const SHIPPED_TEMPLATE_SIZE = { width: 640, height: 480 } as const;
+export const SHIPPED_TEMPLATE_OPTIONS: Partial<GesturePipelineOptions> = { detectEveryFrame: true };
 
 /** Background of the template renders: a plain light grey. */
 export const TEMPLATE_BACKGROUND: Rgb = [190, 195, 200];
@@ -54,4 +63,12 @@ export function templatesFromJson(json: readonly { symbol: SemaphoreSymbol; psi:
     const psi = Float64Array.from(x.psi);
     return { symbol: x.symbol, psi, mirrored: mirrorGestureState(psi) };
   });
+}
+
+/**
+ * The templates of the default pipeline, rendered ahead of time by scripts/render-templates.ts
+ * (a unit test renders them again and compares): a live session starts without rendering.
+ */
+export function shippedSemaphoreTemplates(): SemaphoreTemplate[] {
+  return templatesFromJson(shipped.templates as { symbol: SemaphoreSymbol; psi: number[] }[]);
 }

@@ -12,7 +12,7 @@ import { gestureAntiSimilarity, gestureSimilarity } from '../../src/gestures/par
 import { GesturePipeline } from '../../src/gestures/pipeline';
 import { readSemaphore, SemaphoreRecogniser } from '../../src/gestures/recogniser';
 import { SEMAPHORE, SEMAPHORE_SIGNS, semaphorePose, spellSemaphore, type SemaphoreSymbol } from '../../src/gestures/semaphore';
-import { buildSemaphoreTemplates, templatesFromJson, templatesToJson, type SemaphoreTemplate } from '../../src/gestures/templates';
+import { buildSemaphoreTemplates, SHIPPED_TEMPLATE_SIZE, shippedSemaphoreTemplates, templatesFromJson, templatesToJson, type SemaphoreTemplate } from '../../src/gestures/templates';
 import { renderBody, VITRUVIAN } from '../../src/gestures/vitruvian';
 import { loadOpencvNode, readFaceCascade } from '../../src/node/gesturesNode';
 
@@ -78,6 +78,18 @@ describe('templates and reading', () => {
     console.log(`closest templates: ${closest.pair}, Z = ${closest.z.toFixed(3)}`);
     expect(closest.z).toBeLessThan(0.97);
     expect(templatesFromJson(templatesToJson(templates)).map((t) => Array.from(t.psi))).toEqual(templates.map((t) => Array.from(t.psi)));
+  });
+
+  it('the shipped templates are these renders (else `npm run templates` was not run after a change)', () => {
+    expect([W, H]).toEqual([SHIPPED_TEMPLATE_SIZE.width, SHIPPED_TEMPLATE_SIZE.height]);
+    const shipped = shippedSemaphoreTemplates();
+    expect(shipped.map((t) => t.symbol)).toEqual(templates.map((t) => t.symbol));
+    for (let k = 0; k < templates.length; k++) {
+      const fresh = templates[k]!;
+      const stored = shipped[k]!;
+      for (let i = 0; i < fresh.psi.length; i++) expect(stored.psi[i], `${fresh.symbol}[${i}]`).toBeCloseTo(fresh.psi[i]!, 12);
+      for (let i = 0; i < fresh.mirrored.length; i++) expect(stored.mirrored[i]).toBeCloseTo(fresh.mirrored[i]!, 12);
+    }
   });
 
   it('a sign and its mirror image: A mirrored is G (Z* ≈ 1)', () => {

@@ -11,6 +11,7 @@ import { loadFaceCascade } from '../../src/gestures/faces';
 import { Raster } from '../../src/gestures/paint';
 import { GestureSession } from '../../src/gestures/session';
 import { SpelledWord, wordSymbols } from '../../src/gestures/spelling';
+import { shippedSemaphoreTemplates } from '../../src/gestures/templates';
 import { renderBody } from '../../src/gestures/vitruvian';
 import { mulberry32 } from '../../src/mocap/synth/noise';
 import { loadOpencvNode, readFaceCascade } from '../../src/node/gesturesNode';
@@ -35,7 +36,8 @@ describe('a live session spells HELLO from rendered footage', () => {
   let session: GestureSession;
   beforeAll(async () => {
     ({ cv } = await loadOpencvNode());
-    session = new GestureSession(cv, loadFaceCascade(cv, readFaceCascade()), W, H);
+    // The shipped templates (the same renders, tests/unit/gestures-semaphore.test.ts checks).
+    session = new GestureSession(cv, loadFaceCascade(cv, readFaceCascade()), W, H, {}, {}, shippedSemaphoreTemplates());
   }, 300_000);
   afterAll(() => session?.delete());
 
