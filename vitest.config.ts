@@ -1,3 +1,4 @@
+import { availableParallelism } from 'node:os';
 import { defineConfig } from 'vitest/config';
 
 export default defineConfig({
@@ -11,6 +12,9 @@ export default defineConfig({
           // Builds the WebAssembly kernels when they are missing or stale (one clear message if it cannot).
           globalSetup: ['tests/unit/setup.ts'],
           testTimeout: 60_000,
+          // One file per core (vitest leaves one core free by default: on two cores, one file
+          // at a time). Each file is one thread of work; the pool tests start their own workers.
+          maxWorkers: availableParallelism(),
         },
       },
       {
