@@ -10,7 +10,7 @@ import { Raster } from '../src/gestures/paint';
 import { semaphorePose } from '../src/gestures/semaphore';
 import { SpelledWord } from '../src/gestures/spelling';
 import { TEMPLATE_BACKGROUND } from '../src/gestures/templates';
-import { renderBody, VITRUVIAN, type Placement } from '../src/gestures/vitruvian';
+import { renderBody, VITRUVIAN, type VitruvianPlacement } from '../src/gestures/vitruvian';
 import { mulberry32 } from '../src/mocap/synth/noise';
 import { clutter } from './gestureScenes';
 
@@ -50,7 +50,7 @@ export function writeGestureClip(path: string, frames: number, paint: (r: Raster
 }
 
 /** The Vitruvian model spelling HELLO once (the fake webcam loops it). */
-export function writeHelloClip(path: string, opts: { cluttered?: boolean; at?: Omit<Placement, 'right' | 'left'>; fps?: number } = {}): void {
+export function writeHelloClip(path: string, opts: { cluttered?: boolean; at?: Omit<VitruvianPlacement, 'right' | 'left'>; fps?: number } = {}): void {
   const fps = opts.fps ?? CLIP_FPS;
   const frames = Math.ceil((HELLO_WORD.durationMs / 1000) * fps);
   const at = opts.at ?? HELLO_AT;

@@ -9,7 +9,7 @@
 import { Raster, type Rgb } from '../src/gestures/paint';
 import { mulberry32 } from '../src/mocap/synth/noise';
 import { leftArmCrosses, rightArmCrosses, semaphorePose, type SemaphoreSymbol } from '../src/gestures/semaphore';
-import { bodyExtent, renderBody, VITRUVIAN, type BodyModel, type Placement } from '../src/gestures/vitruvian';
+import { bodyExtent, renderBody, VITRUVIAN, type VitruvianModel, type VitruvianPlacement } from '../src/gestures/vitruvian';
 
 /** Two skin tones, both unlike the template's (222, 170, 135). */
 export const SCENE_SKIN_TONES: readonly Rgb[] = [
@@ -37,8 +37,8 @@ export interface SceneSpec {
 
 export interface Scene {
   raster: Raster;
-  model: BodyModel;
-  placement: Placement;
+  model: VitruvianModel;
+  placement: VitruvianPlacement;
 }
 
 function scaled(c: Rgb, k: number): Rgb {
@@ -46,7 +46,7 @@ function scaled(c: Rgb, k: number): Rgb {
 }
 
 /** The second body model, drawn at random around the Vitruvian proportions. */
-export function secondModel(random: () => number, tone: Rgb): BodyModel {
+export function secondModel(random: () => number, tone: Rgb): VitruvianModel {
   const u = (lo: number, hi: number) => lo + (hi - lo) * random();
   const shirt = CLOTHES[Math.floor(random() * CLOTHES.length)]!;
   const sleeve = random() < 0.5 ? shirt : CLOTHES[Math.floor(random() * CLOTHES.length)]!;
@@ -143,7 +143,7 @@ export function renderScene(spec: SceneSpec, width: number, height: number): Sce
   const h = spec.head;
   const roomX = Math.max(0, width / 2 - ext.half * h);
   const roomY = Math.max(0, (height - (ext.up + ext.down) * h) / 2);
-  const placement: Placement = {
+  const placement: VitruvianPlacement = {
     x: width / 2 + spec.offsetX * roomX,
     y: height / 2 + ((ext.up - ext.down) / 2) * h + spec.offsetY * roomY,
     head: h,

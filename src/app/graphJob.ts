@@ -8,8 +8,8 @@
  *   job.setThresholds(t);                                     // re-runs the analysis only, not D
  *   const a = await job.analyse(input, thresholds, signal);   // matrices in hand (the camera's)
  *
- * D is read as bands of rows of the upper triangle (D and D* are symmetric: docs/conventions.md,
- * "Distances and similarities"), one band in the pool's queue at a time: a tile the plot asks for
+ * D is read as bands of rows of the upper triangle (D and D* are symmetric: docs/conventions.md §4.1),
+ * one band in the pool's queue at a time: a tile the plot asks for
  * meanwhile waits for one band at most. The worker keeps the matrices of the current clip, so
  * new thresholds cost only the analysis; a clip change cancels the reading and frees them. The
  * messages are in src/graph/messages.ts and travel through the one worker client

@@ -9,7 +9,7 @@
  */
 
 /** Frames handed to the worker but not answered yet, at most. */
-export const MAX_IN_FLIGHT = 2;
+export const MAX_FRAMES_IN_FLIGHT = 2;
 /** Longest side a frame is processed at: keeps 30 fps whatever the camera or file gives. */
 export const MAX_PROCESS_WIDTH = 640;
 
@@ -30,7 +30,7 @@ export class InFlight {
   private generation = 0;
   private waiting: Array<() => void> = [];
 
-  constructor(readonly limit = MAX_IN_FLIGHT) {}
+  constructor(readonly limit = MAX_FRAMES_IN_FLIGHT) {}
 
   get count(): number { return this.n; }
   /** No room for another frame. */

@@ -16,7 +16,7 @@ export function recordingStem(fileName: string): string {
   return (fileName || 'camera').replace(/\.[a-z0-9]+$/i, '').replace(/[^\w.-]+/g, '_');
 }
 
-export interface ExportFile {
+export interface NpyFile {
   name: string;
   type: string;
   bytes: Uint8Array;
@@ -26,7 +26,7 @@ export interface ExportFile {
  * Z and Z* of the whole recording as two .npy files, `<stem>_Z.npy` and `<stem>_Zstar.npy`;
  * sampled every k-th frame (k the least that keeps `maxRows` rows) and named `_step<k>` then.
  */
-export function recordingNpy(session: MaskSession, stem: string, maxRows = NPY_MAX_ROWS): ExportFile[] {
+export function recordingNpy(session: MaskSession, stem: string, maxRows = NPY_MAX_ROWS): NpyFile[] {
   const n = session.length;
   if (!n) return [];
   const step = Math.ceil(n / maxRows);

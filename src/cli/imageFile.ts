@@ -8,7 +8,7 @@ import jpeg from 'jpeg-js';
 import { PNG } from 'pngjs';
 import { InputError } from '../mocap/errors';
 
-export interface RgbaImage {
+export interface DecodedImage {
   width: number;
   height: number;
   /** RGBA, rows down. */
@@ -19,12 +19,12 @@ export interface RgbaImage {
 export const MAX_IMAGE_PIXELS = 40_000_000;
 const MAX_FILE_BYTES = 200 * 1024 * 1024;
 
-export function decodeImage(file: string, bytes: Uint8Array): RgbaImage {
+export function decodeImage(file: string, bytes: Uint8Array): DecodedImage {
   if (bytes.length === 0) throw new InputError(file, 0, 'the file is empty');
   const isJpeg = bytes[0] === 0xff && bytes[1] === 0xd8 && bytes[2] === 0xff;
   const isPng = bytes.length >= 8 && Buffer.from(bytes.subarray(0, 8)).equals(Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]));
   if (!isJpeg && !isPng) throw new InputError(file, 0, 'not a JPEG or PNG image');
-  let img: RgbaImage;
+  let img: DecodedImage;
   try {
     if (isJpeg) {
       const d = jpeg.decode(bytes, { useTArray: true, formatAsRGBA: true, maxResolutionInMP: MAX_IMAGE_PIXELS / 1e6, maxMemoryUsageInMB: 1024 });
@@ -44,7 +44,7 @@ export function decodeImage(file: string, bytes: Uint8Array): RgbaImage {
   return img;
 }
 
-export function readImage(file: string): RgbaImage {
+export function readImage(file: string): DecodedImage {
   let size: number;
   try {
     size = statSync(file).size;

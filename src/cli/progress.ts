@@ -9,7 +9,7 @@ export interface ProgressSink {
   write(s: string): unknown;
 }
 
-export interface Progress {
+export interface ProgressBar {
   /** One trial finished: ok, or the error's message. */
   tick(trial: string, ms: number, error?: string): void;
   /** Ends the bar's line. */
@@ -21,7 +21,7 @@ function clock(s: number): string {
   return `${m}:${String(Math.floor(s % 60)).padStart(2, '0')}`;
 }
 
-export function createProgress(total: number, sink: ProgressSink, now: () => number = () => performance.now()): Progress {
+export function createProgress(total: number, sink: ProgressSink, now: () => number = () => performance.now()): ProgressBar {
   const t0 = now();
   let done = 0;
   let errors = 0;

@@ -37,8 +37,8 @@ export interface BlobMoments {
   cy2: number;
 }
 
-export type Vec2 = readonly [number, number];
-export type Vec3 = readonly [number, number, number];
+type Vec2 = readonly [number, number];
+type Vec3 = readonly [number, number, number];
 
 /**
  * Sums whose coordinates were measured from an offset origin (ox, oy) moved to the true

@@ -7,7 +7,7 @@ import { GESTURE_STATE_LENGTH, mirrorGestureState } from './particles';
 import type { GesturePipeline } from './pipeline';
 import { Raster, type Rgb } from './paint';
 import { SEMAPHORE, type SemaphoreSymbol } from './semaphore';
-import { bodyExtent, renderBody, VITRUVIAN, type BodyModel } from './vitruvian';
+import { bodyExtent, renderBody, VITRUVIAN, type VitruvianModel } from './vitruvian';
 
 export interface SemaphoreTemplate {
   symbol: SemaphoreSymbol;
@@ -24,7 +24,7 @@ export const TEMPLATE_BACKGROUND: Rgb = [190, 195, 200];
  * pipeline's size, the head sized to fit the raised arms. Throws when a render yields no
  * state: the templates must be complete.
  */
-export function buildSemaphoreTemplates(pipeline: GesturePipeline, model: BodyModel = VITRUVIAN): SemaphoreTemplate[] {
+export function buildSemaphoreTemplates(pipeline: GesturePipeline, model: VitruvianModel = VITRUVIAN): SemaphoreTemplate[] {
   const { width, height } = pipeline;
   const ext = bodyExtent(model);
   const head = Math.floor(Math.min((0.9 * height) / (ext.up + ext.down), (0.9 * width) / (2 * ext.half)));

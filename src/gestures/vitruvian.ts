@@ -8,7 +8,7 @@
 import { Raster, type Rgb } from './paint';
 import { leftArmCrosses, rightArmCrosses } from './semaphore';
 
-export interface BodyModel {
+export interface VitruvianModel {
   /** Half the distance between the shoulder joints. */
   shoulderHalfWidth: number;
   /** Shoulder joint to elbow. */
@@ -41,7 +41,7 @@ export interface BodyModel {
 }
 
 /** The template model: Vitruvian proportions, one skin tone, a plain blue shirt. */
-export const VITRUVIAN: BodyModel = {
+export const VITRUVIAN: VitruvianModel = {
   shoulderHalfWidth: 1,
   upperArm: 1.25,
   upperArmWidth: 0.36,
@@ -65,7 +65,7 @@ export const VITRUVIAN: BodyModel = {
 };
 
 /** Where the model stands in the image and how its arms point (degrees, docs/gestures.md §7). */
-export interface Placement {
+export interface VitruvianPlacement {
   /** Shoulder-line centre, pixels (rows down). */
   x: number;
   y: number;
@@ -120,7 +120,7 @@ function faceShading(u: number, v: number): number {
 }
 
 /** Paints the model over whatever the raster holds (the background). */
-export function renderBody(raster: Raster, model: BodyModel, at: Placement): void {
+export function renderBody(raster: Raster, model: VitruvianModel, at: VitruvianPlacement): void {
   const h = at.head;
   // Model (heads, y up, origin at the shoulder-line centre) to pixels.
   const X = (x: number) => at.x + x * h;
@@ -188,7 +188,7 @@ export function renderBody(raster: Raster, model: BodyModel, at: Placement): voi
  * The image box a model's head occupies (pixels, rows down): what a face detector should
  * find, for tests and for sizing scenes.
  */
-export function headBox(model: BodyModel, at: Placement): { x: number; y: number; width: number; height: number } {
+export function headBox(model: VitruvianModel, at: VitruvianPlacement): { x: number; y: number; width: number; height: number } {
   const hc = model.neckLength + model.headHeight * 0.45;
   const w = model.headWidth * at.head;
   const hgt = model.headHeight * at.head;
@@ -196,7 +196,7 @@ export function headBox(model: BodyModel, at: Placement): { x: number; y: number
 }
 
 /** Height above and below the shoulder line and half-width the model may reach, in heads. */
-export function bodyExtent(model: BodyModel): { up: number; down: number; half: number } {
+export function bodyExtent(model: VitruvianModel): { up: number; down: number; half: number } {
   const reach = model.upperArm + model.forearm;
   return {
     up: Math.max(reach, model.neckLength + model.headHeight) + 0.1,

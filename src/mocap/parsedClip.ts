@@ -8,7 +8,7 @@ import type { Clip } from './types';
 import type { BodyState } from './state';
 
 /**
- * Ψ and the per-frame channels (docs/conventions.md, "The body state Ψ"): the body state of the
+ * Ψ and the per-frame channels (docs/conventions.md §2): the body state of the
  * clip as src/mocap/state.ts computes it, less what the clip itself says (name, fps, frames),
  * with Ψ in float32 for the kernels.
  */

@@ -1,5 +1,5 @@
 /**
- * The colours of the Z/Z* plot (docs/conventions.md, "The Z/Z* plot"; docs/triangle-plot.md §3),
+ * The colours of the Z/Z* plot (docs/conventions.md §5; docs/triangle-plot.md §3),
  * pure: the page's plot, the camera's live window and the command line's PNG all colour
  * through one table. D → Z = exp(−βD) → byte at draw time: β changes only the table, never D.
  * Red = Z, green = blue = Z*: white = both, red = repetition only, cyan = mirrored repetition

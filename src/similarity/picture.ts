@@ -1,7 +1,6 @@
 /**
  * The command line's Z/Z* pictures as RGBA pixels, pure (it writes them as PNG), coloured
- * through the plot's colour table (colour.ts): red = Z, green = blue = Z* (docs/conventions.md,
- * "The Z/Z* plot").
+ * through the plot's colour table (colour.ts): red = Z, green = blue = Z* (docs/conventions.md §5).
  *
  * - The triangle of one recording, placed as on the page (triangleGeometry.ts).
  * - The rectangle of two (docs/compare.md §3): frames of A across (left to right), frames of

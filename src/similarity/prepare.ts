@@ -8,7 +8,7 @@ import { jointPositions } from '../mocap/kinematics';
 import type { ParsedClip } from '../mocap/parsedClip';
 import { stateDistance } from './reference';
 
-/** |dΨ/dt|_i = D(Ψ_i, Ψ_(i−1)) · fps (docs/conventions.md, "Distances and similarities"); frame 0 takes frame 1's value. */
+/** |dΨ/dt|_i = D(Ψ_i, Ψ_(i−1)) · fps (docs/conventions.md §4.1); frame 0 takes frame 1's value. */
 export function speedTrack(psi: Float64Array | Float32Array, weights: Float64Array, nFrames: number, fps: number): Float32Array {
   const S = weights.length * 4;
   const out = new Float32Array(nFrames);

@@ -11,7 +11,11 @@ import { isAbortError } from '../lib/workerClient';
 import { downloadBlob } from './download';
 import { motifWords, mountGraphView, type GraphFrames, type GraphView } from './graphView';
 
-/** Runs analyzeMotion on matrices already in hand (in the graph worker); rejects with an AbortError when aborted. */
+/**
+ * Runs analyzeMotion on matrices already in hand (in the graph worker); rejects with an
+ * AbortError when aborted. The caller keeps its matrices (GraphJob.analyse copies them to the
+ * worker, docs/architecture.md §3), so thresholds edited later read the same input again.
+ */
 export type AnalyseGraph = (input: MotionInput, thresholds: Partial<GraphThresholds>, signal?: AbortSignal) => Promise<MotionAnalysis>;
 
 /** Recording frames [from, to) a hovered or clicked state or path stands for. */
@@ -95,8 +99,7 @@ export function mountCameraGraph(host: HTMLElement, opts: CameraGraphOptions): C
     running = ctl;
     status.textContent = analysis ? 'Analysing again…' : 'Reading the plot…';
     try {
-      // A copy each time: the job may transfer the matrices to the graph worker.
-      const a = await opts.analyse({ ...inp, D: inp.D.slice(), Dstar: inp.Dstar.slice() }, thresholds, ctl.signal);
+      const a = await opts.analyse(inp, thresholds, ctl.signal);
       if (ctl.signal.aborted) return;
       show(a);
     } catch (e) {

@@ -1,6 +1,6 @@
 /**
- * The speed track under the plot: |dΨ/dt| = D(Ψ_i, Ψ_(i−1)) · fps (docs/conventions.md,
- * "Distances and similarities"), on the plot's time axis. Slow stretches are where the identity axis of the triangle is wide and bright.
+ * The speed track under the plot: |dΨ/dt| = D(Ψ_i, Ψ_(i−1)) · fps (docs/conventions.md §4.1),
+ * on the plot's time axis. Slow stretches are where the identity axis of the triangle is wide and bright.
  * A click or drag on it moves the time cursor.
  */
 import { axisLeft, format, scaleLinear, select } from 'd3';

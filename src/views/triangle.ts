@@ -1,5 +1,5 @@
 /**
- * The Z/Z* triangle (docs/conventions.md, "The Z/Z* plot"): d3 axes over a canvas, rotated 45°
+ * The Z/Z* triangle (docs/conventions.md §5): d3 axes over a canvas, rotated 45°
  * with the identity axis at the bottom and time to the right. Generic over where the values
  * come from:
  *

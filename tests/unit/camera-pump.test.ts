@@ -5,7 +5,7 @@
  * each once the worker has room, and the file is never read ahead.
  */
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import { InFlight, LivePump, MAX_IN_FLIGHT, processSize, pumpFrames, type PumpedFrame } from '../../src/camera/pump';
+import { InFlight, LivePump, MAX_FRAMES_IN_FLIGHT, processSize, pumpFrames, type PumpedFrame } from '../../src/camera/pump';
 
 /** A worker that answers each frame `latency` ms after it was sent, and keeps the books. */
 class FakeWorker {
@@ -56,7 +56,7 @@ describe('live frames (real time)', () => {
 
   it('a slow worker: frames it has no room for are dropped and counted, never more than two with it', () => {
     const { pump, worker, frames, reported } = runLive(90, 4);
-    expect(worker.maxInFlight).toBe(MAX_IN_FLIGHT);
+    expect(worker.maxInFlight).toBe(MAX_FRAMES_IN_FLIGHT);
     // Every presented frame is either sent or counted as dropped.
     expect(worker.sent.length + pump.dropped).toBe(frames);
     // A place is free again 90 ms after its frame, at the third frame after it: two frames of
@@ -162,7 +162,7 @@ describe('file frames (frame by frame)', () => {
     await vi.runAllTimersAsync();
     await expect(done).resolves.toBe(true);
     expect(worker.sent).toEqual(Array.from({ length: 60 }, (_, k) => k));
-    expect(worker.maxInFlight).toBe(MAX_IN_FLIGHT);
+    expect(worker.maxInFlight).toBe(MAX_FRAMES_IN_FLIGHT);
     // The frame in hand is the only one read and not yet sent.
     expect(aheadMax).toBe(1);
     // It resolved only once every frame was answered.

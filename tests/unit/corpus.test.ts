@@ -189,7 +189,8 @@ describeData('a corpus of every trial in the shared data, with corrupt files mix
       expect(Array.isArray(r.classification!.labels)).toBe(true);
       expect(r.symmetricFraction).toBeGreaterThanOrEqual(0);
       expect(r.symmetricFraction).toBeLessThanOrEqual(1);
-      expect(r.graph!.nodes).toBeGreaterThanOrEqual(0);
+      // Paths join states: a graph with a path has a state (the counts are checked against the one-file CLI below).
+      if (r.graph!.edges > 0) expect(r.graph!.nodes, r.file).toBeGreaterThan(0);
       for (const m of r.motifs!) expect(m.to).toBeGreaterThanOrEqual(m.from);
       expect(r.timings!.total_ms).toBeGreaterThan(0);
     }

@@ -72,7 +72,12 @@ describe('the gesture host behind the worker client', () => {
         for (const s of last.overlay) kinds.add(s.kind);
         expect(last.frame.psi).toHaveLength(15);
       }
-      for (const v of Object.values(last.ms)) expect(v).toBeGreaterThanOrEqual(0);
+      // The stage timings are consecutive parts of the frame's time in the worker: each a
+      // duration, together no more than the total.
+      const { total, ...stages } = last.ms;
+      expect(Object.keys(stages).sort()).toEqual(['blobs', 'convert', 'face', 'particles', 'recogniser', 'skin']);
+      for (const [k, v] of Object.entries(stages)) expect(Number.isFinite(v) && v >= 0, `${k}: ${v}`).toBe(true);
+      expect(Object.values(stages).reduce((a, v) => a + v, 0)).toBeLessThanOrEqual(total + 1e-6);
     }
     expect(last!.text).toBe('HELLO');
     expect(last!.events.map((e) => e.symbol)).toEqual(['H', 'E', 'L', 'L', 'O']);

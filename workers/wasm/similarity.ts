@@ -1,5 +1,5 @@
 // @shared-memory
-// D and D* (docs/conventions.md, "Distances and similarities") for a rectangle of frame pairs,
+// D and D* (docs/conventions.md §4.1) for a rectangle of frame pairs,
 // in AssemblyScript with SIMD. See docs/similarity-kernel.md for the layout and the costs.
 //
 // Layout: the tile's COLUMN frames are packed frames-across-lanes, four frames per v128 and

@@ -12,6 +12,7 @@
  * while the foot rolls onto it), as a person pivots on the stance foot. The turn of each step is
  * spread over its single support by a raised cosine, so the turn rate starts and ends at zero.
  */
+import { DEG } from '../../lib/constants';
 import { qaxis, qmul, qrotate, type Vec3 } from '../quat';
 import { FOOT } from './skeleton';
 import type { BodyFrame } from './body';
@@ -29,7 +30,6 @@ const PROGRAMME: ReadonlyArray<{ cycles: number; turn: number }> = [
 
 type PlanExpected = ReturnType<SynthPlan['expected']>;
 
-const DEG = Math.PI / 180;
 /** The pivot schedule is integrated at 1200 Hz and interpolated to the clip's frames. */
 const GRID_HZ = 1200;
 /** A contact point is on the floor under this height (m) and moving slower than this (m/s). */
