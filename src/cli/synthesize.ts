@@ -12,7 +12,7 @@ import { writeFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { bodyState } from '../mocap/state';
 import {
-  buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, floorHeight, footSkate, maxTransitionJumpDeg, pathSequence, pathSteps,
+  buildSynthesisModel, createSynthesisController, DEFAULT_MARKOV, floorHeight, footSkate, maxTransitionJumpDeg, pathSequence, playedSteps,
   recordSynthesis, type PathEntry, sourceMaxJumpDeg, steeringReport, synthesisSource, writeAmc, writeBvh,
 } from '../synthesis/index';
 import { reportFailure } from './failure';
@@ -92,7 +92,11 @@ export interface SynthesizeReport {
   sourceMaxJumpDeg: number;
   footSkate: number;
   sourceFootSkate: number;
+  /** Extra: the same measure over the very recorded frames the walk played, in the recording. */
+  playedFootSkate: number;
   pruned: number;
+  /** Extra: paths left out because alone they skate more than the bound (docs/synthesis.md §5.3). */
+  skatingLeftOut: number;
   addedTurnDeg: number;
 }
 
@@ -120,8 +124,10 @@ export async function runSynthesize(args: SynthesizeArgs): Promise<{ report: Syn
     maxTransitionJumpDeg: maxTransitionJumpDeg(out, rec.transitions),
     sourceMaxJumpDeg: sourceMaxJumpDeg(model),
     footSkate: footSkate(out, { floorY: floor }),
-    sourceFootSkate: footSkate(clip, { floorY: floor }, pathSteps(model)),
+    sourceFootSkate: footSkate(clip, { floorY: floor }),
+    playedFootSkate: footSkate(clip, { floorY: floor }, playedSteps(rec.played)),
     pruned: model.pruned.length,
+    skatingLeftOut: model.sliding.length,
     addedTurnDeg: c.addedTurnDeg(),
   };
   if (args.json) writeFileSync(args.json, JSON.stringify(report, null, 2) + '\n');

@@ -85,27 +85,44 @@ export interface SkateOptions {
 export const SKATE: Readonly<SkateOptions> = Object.freeze({ height_m: 0.05, speed_mps: 0.5 });
 
 /**
- * Share of the frames `steps` (frame f, stepping from f − 1; default every frame after the
- * first) in which a foot skates: its lowest point is under the height and, followed from the
- * frame before, moves faster than the speed.
+ * Per frame f ≥ 1 (the step from f − 1), whether a foot skates: its lowest point is under the
+ * height above the floor and, followed from the frame before, moves horizontally faster than
+ * the speed (frame 0: never).
  */
-export function footSkate(clip: Clip, options: Partial<SkateOptions> = {}, steps?: number[], positions: Float32Array = jointPositions(clip)): number {
+export function skatingFrames(clip: Clip, options: Partial<SkateOptions> = {}, positions: Float32Array = jointPositions(clip)): Uint8Array {
   const o = { ...SKATE, ...options };
   const floor = o.floorY ?? floorHeight(clip, positions);
   const feet = footJoints(clip);
   const nj = clip.joints.length;
-  const frames = steps ?? Array.from({ length: Math.max(0, clip.nFrames - 1) }, (_, k) => k + 1);
-  let skating = 0;
-  for (const f of frames) {
-    let skates = false;
+  const out = new Uint8Array(clip.nFrames);
+  for (let f = 1; f < clip.nFrames; f++) {
     for (const foot of feet) {
       const low = lowestJoint(positions, nj, f, foot);
       if (low < 0 || positions[(f * nj + low) * 3 + 1]! - floor >= o.height_m) continue;
       const a = (f * nj + low) * 3;
       const b = ((f - 1) * nj + low) * 3;
-      if (Math.hypot(positions[a]! - positions[b]!, positions[a + 2]! - positions[b + 2]!) * clip.fps > o.speed_mps) skates = true;
+      if (Math.hypot(positions[a]! - positions[b]!, positions[a + 2]! - positions[b + 2]!) * clip.fps > o.speed_mps) out[f] = 1;
     }
-    if (skates) skating++;
   }
-  return frames.length ? skating / frames.length : 0;
+  return out;
+}
+
+/** Share of the steps (frame f: the step from f − 1; default every frame after the first) flagged in `skating`. */
+export function skatingShare(skating: Uint8Array, steps?: readonly number[]): number {
+  if (!steps) {
+    let n = 0;
+    for (let f = 1; f < skating.length; f++) n += skating[f]!;
+    return skating.length > 1 ? n / (skating.length - 1) : 0;
+  }
+  let n = 0;
+  for (const f of steps) n += skating[f]!;
+  return steps.length ? n / steps.length : 0;
+}
+
+/**
+ * Foot skating: the share of the frames `steps` (default every frame after the first, the clip
+ * as recorded) in which a foot skates (`skatingFrames`).
+ */
+export function footSkate(clip: Clip, options: Partial<SkateOptions> = {}, steps?: number[], positions: Float32Array = jointPositions(clip)): number {
+  return skatingShare(skatingFrames(clip, options, positions), steps);
 }

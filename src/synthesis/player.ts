@@ -10,11 +10,15 @@ import { qaxis, qmul, readQuat, writeQuat, type Quat } from '../mocap/quat';
 import { angularStep, axisAngle, decayAt, ease, offsetDecay, slerpInto, type OffsetDecay } from './blend';
 import { Placement } from './floor';
 import { footJoints, lowestJoint } from './feet';
+import { legsOf, reachWithLeg, type Leg } from './legReach';
 import { jointPositions } from '../mocap/kinematics';
 import type { Clip } from '../mocap/types';
 import type { PlannedPath } from './markov';
 import { TRACK } from './paths';
 import type { SynthesisModel } from './model';
+
+/** The fastest a let-go foot (legReach.ts) is moved on top of its own motion, m/s: under the skating speed (docs/synthesis.md §5.3). */
+const LET_GO_MPS = 0.4;
 
 export type BlendMethod = 'inertial' | 'slerp' | 'cut';
 
@@ -70,7 +74,7 @@ export class PathPlayer {
   private yDecay: OffsetDecay | null = null;
   private ySign = 1;
   // Cross-fade: the path being faded out, played on past its end.
-  private fadeFrom: { table: Float64Array; end: number; dir: number } | null = null;
+  private fadeFrom: { table: Float64Array; end: number; dir: number; mirrored: boolean } | null = null;
   private local: Float64Array;
   /** The last frame as shown (rotations with the heading), for the foot lock's forward kinematics. */
   private shown: Float64Array;
@@ -79,6 +83,15 @@ export class PathPlayer {
   private readonly feet: [number[], number[]];
   /** Foot lock (docs/synthesis.md §5.2): the joint held, the side, where it stands, and how strongly it is still held. */
   private lock: { joint: number; side: number; x: number; z: number } | null = null;
+  /**
+   * The other foot, when both stand at a transition: held where it stands by bending its leg
+   * (legReach.ts) while the new path keeps it on the floor, then let go along the ease, slowly
+   * enough to add less than LET_GO_MPS to its own motion. `shift`: the bend (floor x, z) when
+   * let go, null while held; `since`, `span`: frames since then and of the whole let-go; `last`:
+   * the bend of the last frame shown.
+   */
+  private second: { joint: number; side: number; x: number; z: number; shift: [number, number] | null; since: number; span: number; last: [number, number] } | null = null;
+  private readonly legs: [Leg | null, Leg | null];
 
   constructor(model: SynthesisModel, options: Partial<PlayOptions> = {}) {
     this.model = model;
@@ -90,6 +103,7 @@ export class PathPlayer {
     const clip = model.source.clip;
     this.probe = { ...clip, nFrames: 1, rotations: this.shown, rootPosition: new Float64Array(3), frameNumbers: Int32Array.of(1) };
     this.feet = footJoints(clip);
+    this.legs = legsOf(clip);
   }
 
   /** World positions (metres) of the joints of the frame in `shown` with the root at x, y, z (metres). */
@@ -112,6 +126,9 @@ export class PathPlayer {
     this.rootDecay = null;
     this.fadeFrom = null;
     this.lock = null;
+    // A foot still held from the last transition is let go from where it is held (dropping it would pop the leg).
+    if (this.second && this.played > 0) this.letGo(this.second, this.second.last);
+    else this.second = null;
     if (this.played === 0 || this.options.blend === 'cut') return;
     // Foot lock: the foot the old path ends standing on stays where it stands while the blend
     // changes the pose; the root moves instead (the placement already puts the new path's foot there).
@@ -123,6 +140,12 @@ export class PathPlayer {
         const pos = this.feetOf(this.lastX, this.lastY, this.lastZ);
         const joint = lowestJoint(pos, this.nj, 0, this.feet[side]!);
         if (joint >= 0) this.lock = { joint, side, x: pos[joint * 3]!, z: pos[joint * 3 + 2]! };
+        // Both feet down on either side of the transition: the other one stays too.
+        const other = 1 - side;
+        const held = lowestJoint(pos, this.nj, 0, this.feet[other]!);
+        if (!this.second && this.lock && held >= 0 && this.legs[other] && prev.track[e + 5 + 3 * other]! > 0.5 && path.track[5 + 3 * other]! > 0) {
+          this.second = { joint: held, side: other, x: pos[held * 3]!, z: pos[held * 3 + 2]!, shift: null, since: 0, span: 0, last: [0, 0] };
+        }
       }
     }
     // The placement keeps the feet where they were; the root is carried from where it was onto it.
@@ -138,6 +161,7 @@ export class PathPlayer {
           table: prev.mirrored ? source.poseMirror : source.pose,
           end: prev.frames[prev.frames.length - 1]!,
           dir: prev.backward ? -1 : 1,
+          mirrored: prev.mirrored,
         };
       }
       return;
@@ -161,10 +185,46 @@ export class PathPlayer {
       }
       this.decays.push(offsetDecay(angle, v0, this.window));
     }
-    const y0 = this.lastY - source.state.rootY[f0]!;
-    const vy = hasVelocity ? (this.lastY - this.beforeY) - (source.state.rootY[f1]! - source.state.rootY[f0]!) : 0;
+    const y0 = this.lastY - this.rootHeight(f0, path.mirrored);
+    const vy = hasVelocity ? (this.lastY - this.beforeY) - (this.rootHeight(f1, path.mirrored) - this.rootHeight(f0, path.mirrored)) : 0;
     this.ySign = y0 < 0 ? -1 : 1;
     this.yDecay = offsetDecay(Math.abs(y0), this.ySign * vy, this.window);
+  }
+
+  /** Root height (metres) at recording frame f of a path played as recorded or mirrored (the mirror image stands on the floor too). */
+  private rootHeight(f: number, mirrored: boolean): number {
+    const { source } = this.model;
+    return source.state.rootY[f]! + (mirrored ? source.mirrorLift : 0);
+  }
+
+  /** Starts letting a held foot go from the bend `shift`, slowly enough that it adds less than a skating speed (the ease peaks at 1.875× its mean). */
+  private letGo(h: NonNullable<PathPlayer['second']>, shift: [number, number]): void {
+    if (h.shift !== null) return;
+    h.shift = shift;
+    h.since = 0;
+    h.span = Math.max(this.window, Math.ceil((1.875 * Math.hypot(...shift) * this.model.source.clip.fps) / LET_GO_MPS));
+  }
+
+  /** Bends the second held foot's leg in the shown frame: onto its foothold while `planted`, then letting go. */
+  private holdSecond(rotations: Float64Array, root: Float64Array, planted: boolean): void {
+    const h = this.second!;
+    const pos = this.feetOf(root[0]!, root[1]!, root[2]!);
+    if (h.shift === null && !planted) this.letGo(h, [h.x - pos[h.joint * 3]!, h.z - pos[h.joint * 3 + 2]!]);
+    let dx: number, dz: number;
+    if (h.shift === null) {
+      dx = h.x - pos[h.joint * 3]!;
+      dz = h.z - pos[h.joint * 3 + 2]!;
+    } else {
+      h.since++;
+      const w = 1 - ease(h.since / h.span);
+      dx = w * h.shift[0];
+      dz = w * h.shift[1];
+      if (w <= 0) this.second = null;
+    }
+    h.last = [dx, dz];
+    if (dx === 0 && dz === 0) return;
+    reachWithLeg(this.model.source.clip, this.legs[h.side]!, rotations, pos, [dx, 0, dz]);
+    this.shown.set(rotations);
   }
 
   /** Where the current path's root stands on the floor now (its placement, with what a foot lock added). */
@@ -186,7 +246,7 @@ export class PathPlayer {
     const src = path.frames[k]!;
     const table = path.mirrored ? source.poseMirror : source.pose;
     const local = this.local;
-    let y = source.state.rootY[src]!;
+    let y = this.rootHeight(src, path.mirrored);
     let blending = false;
     let carry = 0;
     if (this.decays.length && k > 0) {
@@ -209,7 +269,7 @@ export class PathPlayer {
       const c = Math.min(source.clip.nFrames - 1, Math.max(0, f.end + f.dir * k));
       const w = ease(k / this.window);
       for (let j = 0; j < nj; j++) slerpInto(f.table, (c * nj + j) * 4, table, (src * nj + j) * 4, w, local, j * 4);
-      y = (1 - w) * source.state.rootY[c]! + w * y;
+      y = (1 - w) * this.rootHeight(c, f.mirrored) + w * y;
       carry = 1 - w;
     } else {
       local.set(table.subarray(src * nj * 4, (src + 1) * nj * 4));
@@ -241,15 +301,18 @@ export class PathPlayer {
       const ez = lock.z - pos[lock.joint * 3 + 2]!;
       out.root[0] += ex;
       out.root[2] += ez;
-      if (!(path.track[TRACK * k + 5 + 3 * lock.side]! > 0.5) || !blending) {
+      if (!(path.track[TRACK * k + 5 + 3 * lock.side]! > 0) || !blending) {
         place.x += ex;
         place.z += ez;
         this.lock = null;
+        // The lock already carried the root from where it was: nothing is left to glide off.
+        this.rootOffset = [0, 0];
       }
     } else if (!lock || k === 0) {
       out.root[0] += carry * this.rootOffset[0];
       out.root[2] += carry * this.rootOffset[1];
     }
+    if (this.second && k > 0) this.holdSecond(out.rotations, out.root, path.track[TRACK * k + 5 + 3 * this.second.side]! > 0);
     this.lastX = out.root[0];
     this.lastZ = out.root[2];
     out.heading = place.heading;

@@ -1,7 +1,7 @@
 /**
  * `npm run synthesize` (docs/synthesis.md §7): a run on the synthesiser's walk with turns (its
  * ASF and AMC text written to a temporary folder), its JSON report with exactly the documented
- * fields, the AMC and BVH it writes read back by the project's parsers, and bad input refused
+ * fields (and its two extras), the AMC and BVH it writes read back by the project's parsers, and bad input refused
  * with exit code 2 and one line on stderr.
  */
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -14,6 +14,7 @@ import { parseAmc } from '../../src/mocap/amc';
 import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { synthesize } from '../../src/mocap/synth';
+import { footSkate } from '../../src/synthesis';
 import { captureStderr } from './captureStderr';
 
 const dir = mkdtempSync(join(tmpdir(), 'pp-synthesize-'));
@@ -37,8 +38,8 @@ describe('npm run synthesize', () => {
     expect(printed).toMatch(/^reached target in \d+\.\d s \(\d+ paths\); steers/);
     const r = JSON.parse(readFileSync(join(dir, 'run.json'), 'utf8')) as Record<string, unknown>;
     expect(Object.keys(r).sort()).toEqual([
-      'addedTurnDeg', 'finalDistance_m', 'footSkate', 'maxTransitionJumpDeg', 'paths', 'pruned', 'reached',
-      'sourceFootSkate', 'sourceMaxJumpDeg', 'timeToTarget_s',
+      'addedTurnDeg', 'finalDistance_m', 'footSkate', 'maxTransitionJumpDeg', 'paths', 'playedFootSkate', 'pruned', 'reached',
+      'skatingLeftOut', 'sourceFootSkate', 'sourceMaxJumpDeg', 'timeToTarget_s',
     ]);
     const paths = r.paths as Array<Record<string, unknown>>;
     expect(paths.length).toBeGreaterThan(1);
@@ -53,6 +54,12 @@ describe('npm run synthesize', () => {
     expect(r.addedTurnDeg).toBe(0);
     expect(r.pruned).toBe(0);
     expect(r.maxTransitionJumpDeg as number).toBeLessThanOrEqual(1.5 * (r.sourceMaxJumpDeg as number));
+    // sourceFootSkate is the source clip's own: the whole recording as recorded, on its own floor.
+    const source = clipFromAmc(parseAsf(synth.asf, 'turns.asf'), parseAmc(synth.amc, parseAsf(synth.asf, 'turns.asf'), 'turns.amc'));
+    expect(r.sourceFootSkate).toBeCloseTo(footSkate(source), 12);
+    expect(r.sourceFootSkate as number).toBeGreaterThan(0);
+    expect(r.footSkate as number).toBeLessThanOrEqual(1.5 * (r.sourceFootSkate as number));
+    expect(r.skatingLeftOut).toBe(0);
     // The written motion: the final root position, read back from the files, is where the report says.
     const sk = parseAsf(synth.asf, 'turns.asf');
     const amc = clipFromAmc(sk, parseAmc(readFileSync(join(dir, 'run.amc'), 'utf8'), sk, 'run.amc'));

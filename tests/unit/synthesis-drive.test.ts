@@ -11,7 +11,7 @@ import { parseBvh } from '../../src/mocap/bvh';
 import { clipFromAmc } from '../../src/mocap/clip';
 import { bodyState } from '../../src/mocap/state';
 import type { Clip } from '../../src/mocap/types';
-import { buildSynthesisModel, footSkate, playedSteps, synthesisSource, writeAmc, writeBvh } from '../../src/synthesis';
+import { buildSynthesisModel, footSkate, synthesisSource, writeAmc, writeBvh } from '../../src/synthesis';
 import { graphOfClip } from '../../src/cli/synthesisGraph';
 import { drive, material, sourceMeasures, targetOf, transitionJump, type Drive } from './synthesis-fixtures';
 import { describeData, readData } from '../dataDir';
@@ -41,20 +41,15 @@ function checkClip(name: string, maxTurnDeg: number): void {
     }
   });
 
-  it(`${name}, max turn ${maxTurnDeg}°: foot skating within 1.5× the source's own`, () => {
+  it(`${name}, max turn ${maxTurnDeg}°: foot skating within 1.5× the source clip's own`, () => {
+    // The source clip's own share, over the whole recording as recorded, on its floor; the figure
+    // walks on the same floor. A clip whose own share is 0 (its feet never slide) allows none:
+    // 1.5 × 0 is 0, and the walk must not skate on a single frame — the synthesis would be the
+    // only cause.
     const src = sourceMeasures(material(name));
-    const { clip } = material(name);
-    for (const d of drives) {
-      // The source's own: its share over the kept paths, or over the very recorded frames the
-      // walk played when those skate more (a short walk on a karate trial can play just the
-      // sliding lunge, which skates twice the trial's average in the recording itself).
-      const played = footSkate(clip, { floorY: src.floor }, playedSteps(d.rec.played));
-      // The figure walks on the recording's floor.
-      expect(footSkate(d.rec.clip, { floorY: src.floor })).toBeLessThanOrEqual(1.5 * Math.max(src.skate, played) + 1e-9);
-    }
+    for (const d of drives) expect(footSkate(d.rec.clip, { floorY: src.floor })).toBeLessThanOrEqual(1.5 * src.skate + 1e-12);
   });
 }
-
 
 /** A written file read back plays the same: Ψ and the root track agree to 1e-6. */
 function expectSamePlay(played: Clip, back: Clip): void {

@@ -13,7 +13,7 @@ import type { Clip } from '../../src/mocap/types';
 import { graphOfClip } from '../../src/cli/synthesisGraph';
 import { asfFor } from '../../bench/graphData';
 import {
-  buildSynthesisModel, createSynthesisController, floorHeight, footSkate, maxTransitionJumpDeg, pathSteps, recordSynthesis,
+  buildSynthesisModel, createSynthesisController, floorHeight, footSkate, maxTransitionJumpDeg, recordSynthesis,
   sourceMaxJumpDeg, synthesisSource, type ControllerOptions, type SynthesisModel, type SynthesisRecording,
 } from '../../src/synthesis';
 import { DATA_DIR, readData } from '../dataDir';
@@ -81,8 +81,11 @@ export function transitionJump(rec: SynthesisRecording): number {
   return maxTransitionJumpDeg(rec.clip, rec.transitions);
 }
 
-/** The source's own measures over its kept paths: the largest jump, and foot skating on its floor. */
+/**
+ * The source's own measures: the largest jump within its kept paths, and foot skating over the
+ * whole clip as recorded, on its floor.
+ */
 export function sourceMeasures(m: Material): { jump: number; skate: number; floor: number } {
   const floor = floorHeight(m.clip);
-  return { jump: sourceMaxJumpDeg(m.model), skate: footSkate(m.clip, { floorY: floor }, pathSteps(m.model)), floor };
+  return { jump: sourceMaxJumpDeg(m.model), skate: footSkate(m.clip, { floorY: floor }), floor };
 }
