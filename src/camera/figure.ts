@@ -149,15 +149,33 @@ export interface Performance {
   emptyFrames: number;
   symmetricFrames: number;
   oneArmFrames: number;
+  /**
+   * Walking toward and away from the camera as well: how far the feet's row rises and falls in
+   * the picture (a share of its height; a 6 s period, starting away from the camera), as a
+   * distant camera looking down on a flat floor sees it: its height in the picture is
+   * proportional to its feet's distance below the horizon, which lies two picture heights above
+   * the picture, so the figure shrinks only a little as it goes (3 % for a rise of 8 %).
+   * 0 or absent: it stays at one distance.
+   */
+  depth?: number;
 }
+
+/** The horizon of the performer's floor, as a share of the picture's height from the top (above it). */
+const HORIZON = -2;
 
 export function performancePose(p: Performance, k: number): FigurePose | null {
   if (k < p.emptyFrames) return null;
   const t = (k - p.emptyFrames) / p.fps;
-  const figH = Math.round(p.height * 0.66);
+  let figH = Math.round(p.height * 0.66);
   // Sway of ±12 % of the width with a 4 s period; whole pixels keep symmetric poses exact.
   const x = Math.round(p.width / 2 + p.width * 0.12 * Math.sin((2 * Math.PI * t) / 4));
-  const top = Math.round(p.height * 0.12);
+  let top = Math.round(p.height * 0.12);
+  if (p.depth) {
+    const feet0 = top + figH;
+    const feet = Math.round(feet0 - p.depth * p.height * Math.sin((2 * Math.PI * t) / 6));
+    figH = Math.round((figH * (feet - HORIZON * p.height)) / (feet0 - HORIZON * p.height));
+    top = feet - figH;
+  }
   if (k < p.emptyFrames + p.symmetricFrames) {
     // Both arms together: −60° … +60°, 2 s period.
     const a = 60 * Math.sin((2 * Math.PI * t) / 2);

@@ -163,6 +163,19 @@ export function centredGrid(mask: Uint8Array, w: number, h: number, spec: GridSp
   return { grid, count, moments: m, window: win, spec };
 }
 
+/**
+ * How far below its centroid a body image reaches, in source pixels: the bottom of the lowest
+ * occupied row of its centred grid (the centroid's row is the grid's middle), where the feet
+ * meet the floor. NaN for an empty grid.
+ */
+export function feetBelowCentroid(grid: Uint8Array, spec: GridSpec): number {
+  const G = spec.size;
+  for (let j = G - 1; j >= 0; j--) {
+    for (let i = 0; i < G; i++) if (grid[j * G + i]) return (j + 1 - G / 2) * spec.cell;
+  }
+  return NaN;
+}
+
 /** The mirror ρ*(x, y) = ρ(G−1−x, y) of a grid (the flip about the centred axis). */
 export function mirrorGrid(grid: Uint8Array, G: number, out = new Uint8Array(G * G)): Uint8Array {
   for (let y = 0; y < G; y++) {

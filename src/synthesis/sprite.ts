@@ -1,21 +1,23 @@
 /**
  * A camera recording's body images driven on its motion graph (docs/synthesis.md §10, the
- * thesis's Figure 82): a sprite — the centred mask of each frame — moved on a 2D stage by the
- * recording's centroid track, toward a target, by the same Markov controller as a figure.
+ * thesis's Figure 82): a sprite — the centred mask of each frame — moved on a 2D floor by the
+ * recording's track, toward a target, by the same Markov controller as a figure.
  *
  * The material is a body-image graph (src/camera/graph.ts; graph frame f is recording frame
- * f − 1) and the centroid of every recorded frame in source pixels. Paths are its traversals,
- * backward plays of reversible edges, dwells and the mirror images of all (a mirrored body
- * image is the mask flipped about its centroid, its track x → −x), kept to the largest
- * strongly connected component. The path feature is the centroid's displacement over the
- * path, Δx_j (x right, y down, pixels); the workspace feature is x_target − x(t) with the
- * target on the floor line the sprite started on. A body image has no heading: paths are
- * only translated, never turned, and their first frame lands where the last path ended.
+ * f − 1) and, per recorded frame, where the body stands on the floor: x, its centroid's column,
+ * and z, its depth, read off the feet's row in the picture (a body walking away from the camera
+ * has its feet higher up the picture, toward the horizon), both in source pixels. Paths are its
+ * traversals, backward plays of reversible edges, dwells and the mirror images of all (a
+ * mirrored body image is the mask flipped about its centroid, its track x → −x), kept to the
+ * largest strongly connected component. The path feature is the displacement over the path,
+ * Δx_j = (Δx right, Δz away); the workspace feature is x_target − x(t) on the same floor. A body
+ * image has no heading: paths are only translated, never turned, and their first frame lands
+ * where the last path ended. A recording that never moves in depth can only be driven along x.
  * DOM-free: the view (src/views/spriteStage.ts) draws what it returns.
  *
- *   const model = buildSpriteModel(graph, { cx, cy, fps, width });
+ *   const model = buildSpriteModel(graph, { cx, cy, foot, fps, width });
  *   const c = createSpriteController(model, { seed: 1 });
- *   c.setTarget(300);                        // pixels right of the origin, on the floor line
+ *   c.setTarget(300, 40);                    // pixels right of the start, and away from the camera
  *   const walk = recordSpriteWalk(c, 30);    // frames to draw, status
  */
 import { racemise } from '../graph/index';
@@ -26,11 +28,17 @@ import { normaliseLogWeights } from './markov';
 import { drawIndex, seededRandom, type Random } from './random';
 import { reachedText } from './controller';
 
-/** The recording a sprite is made of: its centroid track and rate. */
+/** The recording a sprite is made of: its centroid track, its feet's row, and rate. */
 export interface SpriteTrack {
   /** Centroid per recorded frame, source pixels (NaN where no body was seen). */
   cx: ArrayLike<number>;
   cy: ArrayLike<number>;
+  /**
+   * Per recorded frame, the picture row (source pixels, down) where the body image's feet meet
+   * the floor (NaN where no body was seen); absent: the recording is taken to stay at one
+   * distance from the camera.
+   */
+  foot?: ArrayLike<number>;
   /** Recorded frames per second. */
   fps: number;
   /** Width of the source picture, pixels: sets the default length scale and reach. */
@@ -40,9 +48,9 @@ export interface SpriteTrack {
 export interface SpritePath extends PlayedVariant {
   /** Recording frames it is made of, first ≤ last (0-based). */
   span: [number, number];
-  /** Δx_j: the centroid's displacement over the path as played, [x right, y down], pixels. */
+  /** Δx_j: the displacement on the floor over the path as played, [x right, z away from the camera], pixels. */
   move: [number, number];
-  /** Per frame, the centroid relative to the path's first frame (x, y pairs, pixels, mirrored when played mirrored). */
+  /** Per frame, where the body stands relative to the path's first frame (x, z pairs, pixels, x mirrored when played mirrored). */
   track: Float64Array;
 }
 
@@ -57,6 +65,10 @@ export interface SpriteModel {
   unseen: number;
   /** For each path, the paths that may follow it (they start where it ends). */
   next: Int32Array[];
+  /** The largest depth any kept path moves (|Δz|, pixels). */
+  depthSpan_px: number;
+  /** Whether the sprite can be steered in depth: some kept path moves at least the reach (a 24th of the width) toward or away from the camera. */
+  depth: boolean;
 }
 
 function spritePath(track: SpriteTrack, index: number, t: Traversal, backward: boolean, mirrored: boolean): SpritePath {
@@ -69,7 +81,8 @@ function spritePath(track: SpriteTrack, index: number, t: Traversal, backward: b
   for (let k = 0; k < n; k++) {
     const f = frames[k]!;
     tr[2 * k] = sign * (track.cx[f]! - track.cx[f0]!);
-    tr[2 * k + 1] = track.cy[f]! - track.cy[f0]!;
+    // Up the picture is away from the camera.
+    tr[2 * k + 1] = track.foot ? track.foot[f0]! - track.foot[f]! : 0;
   }
   return {
     index, edge: t.edge?.name ?? null, from: t.from, to: t.to, span: [t.a, t.b], backward, mirrored,
@@ -81,11 +94,14 @@ function spritePath(track: SpriteTrack, index: number, t: Traversal, backward: b
 export function buildSpriteModel(graph: MotionGraph, track: SpriteTrack): SpriteModel {
   const n = track.cx.length;
   if (track.cy.length !== n) throw new RangeError(`sprite: the centroid track has ${n} x values and ${track.cy.length} y values`);
+  if (track.foot && track.foot.length !== n) throw new RangeError(`sprite: the track has ${n} centroids and ${track.foot.length} feet rows`);
   if (!(track.fps > 0) || !(track.width > 0)) throw new RangeError('sprite: the recording needs a positive frame rate and picture width');
   const g = racemise(graph);
   const states = graphStates(g);
   const seen = (a: number, b: number) => {
-    for (let f = a; f <= b; f++) if (!Number.isFinite(track.cx[f]!) || !Number.isFinite(track.cy[f]!)) return false;
+    for (let f = a; f <= b; f++) {
+      if (!Number.isFinite(track.cx[f]!) || !Number.isFinite(track.cy[f]!) || (track.foot && !Number.isFinite(track.foot[f]!))) return false;
+    }
     return true;
   };
   const all = edgeTraversals(g, track.fps, (f) => {
@@ -99,7 +115,11 @@ export function buildSpriteModel(graph: MotionGraph, track: SpriteTrack): Sprite
   const starting = new Map<string, number[]>();
   for (const p of paths) starting.set(p.from, [...(starting.get(p.from) ?? []), p.index]);
   const next = paths.map((p) => Int32Array.from(starting.get(p.to) ?? []));
-  return { track, graph: g, states, paths, pruned: played.length - paths.length, unseen: all.length - traversals.length, next };
+  const depthSpan = paths.reduce((m, p) => Math.max(m, Math.abs(p.move[1])), 0);
+  return {
+    track, graph: g, states, paths, pruned: played.length - paths.length, unseen: all.length - traversals.length, next,
+    depthSpan_px: depthSpan, depth: depthSpan >= defaultSpriteOptions(track).reach_px,
+  };
 }
 
 export type SpriteMode = 'target' | 'random';
@@ -109,9 +129,9 @@ export interface SpriteOptions {
   mode: SpriteMode;
   /** ℓ, pixels: β_m = 1/ℓ² (default: a twelfth of the picture's width). */
   lengthScale_px: number;
-  /** Within this horizontal distance of the target (pixels) it is reached (default: a 24th of the width). */
+  /** Within this distance of the target on the floor (pixels) it is reached (default: a 24th of the width). */
   reach_px: number;
-  /** Where the walk starts, pixels (x right, y down) from the stage's origin, on the floor line y = 0 or off it. */
+  /** Where the walk starts on the floor, pixels (x right, z away from the camera) from the stage's origin. */
   start: [number, number];
 }
 
@@ -119,12 +139,14 @@ export function defaultSpriteOptions(track: SpriteTrack): SpriteOptions {
   return { seed: 1, mode: 'target', lengthScale_px: track.width / 12, reach_px: track.width / 24, start: [0, 0] };
 }
 
-/** One frame of the sprite: which body image, mirrored or not, and where its centroid stands (pixels from the stage's origin). */
+/** One frame of the sprite: which body image, mirrored or not, and where it stands on the floor (pixels from the stage's origin). */
 export interface SpriteFrame {
   frame: number;
   mirrored: boolean;
+  /** Centroid column, right +. */
   x: number;
-  y: number;
+  /** Depth, away from the camera + (the feet's row risen since the start). */
+  z: number;
   /** The path played and the frame within it. */
   path: number;
   pathFrame: number;
@@ -134,7 +156,7 @@ export interface SpriteStatus {
   reached: boolean;
   timeToTarget_s: number | null;
   paths: number;
-  /** Horizontal distance to the target, pixels (null without one): now, or where a recorded walk ended. */
+  /** Distance to the target on the floor, pixels (null without one): now, or where a recorded walk ended. */
   distance_px: number | null;
   text: string;
 }
@@ -144,9 +166,9 @@ export interface SpriteController {
   readonly options: Readonly<SpriteOptions>;
   /** Starts over at `options.start` with the seed's random numbers. */
   reset(seed?: number): void;
-  /** The target on the floor line (y = 0), x in pixels from the stage's origin. */
-  setTarget(x: number): void;
-  readonly target: number | null;
+  /** The target on the floor, pixels from the stage's origin (x right, z away); z must be 0 when the model cannot move in depth. */
+  setTarget(x: number, z?: number): void;
+  readonly target: [number, number] | null;
   step(): SpriteFrame;
   readonly frames: number;
   /** Paths played so far, in order (indices into model.paths). */
@@ -158,15 +180,16 @@ export interface SpriteController {
 
 /**
  * Row i of P: P_ij = E(j) δ(m_i, n_j) / Σ_k E(k) δ(m_i, n_k), E(j) = exp(−β |Δx_j − f(t)|²) with
- * f(t) = (x_target − x, −y): the target lies on the floor line the sprite started on (y = 0).
- * Normalised from the largest ln E so a far target cannot underflow every weight.
+ * f(t) = x_target − x(t) on the floor (x, z). Without depth motion the target lies at z = 0, so the
+ * weights also keep the sprite from drifting in depth. Normalised from the largest ln E so a
+ * far target cannot underflow every weight.
  */
-export function spriteRow(model: SpriteModel, current: number | null, at: [number, number], target: number | null, o: SpriteOptions): { paths: Int32Array; p: Float64Array } {
+export function spriteRow(model: SpriteModel, current: number | null, at: [number, number], target: [number, number] | null, o: SpriteOptions): { paths: Int32Array; p: Float64Array } {
   const paths = current === null ? Int32Array.from(model.paths, (p) => p.index) : model.next[current]!;
   const logE = new Float64Array(paths.length);
   if (o.mode === 'target' && target !== null) {
     const beta = 1 / (o.lengthScale_px * o.lengthScale_px);
-    const fx = target - at[0], fy = -at[1];
+    const fx = target[0] - at[0], fy = target[1] - at[1];
     paths.forEach((j, k) => {
       const m = model.paths[j]!.move;
       logE[k] = -beta * ((m[0] - fx) ** 2 + (m[1] - fy) ** 2);
@@ -184,9 +207,9 @@ export function createSpriteController(model: SpriteModel, options: Partial<Spri
   let current: number | null = null;
   let k = 0;
   let origin: [number, number] = [0, 0];
-  const frame: SpriteFrame = { frame: 0, mirrored: false, x: 0, y: 0, path: 0, pathFrame: 0 };
+  const frame: SpriteFrame = { frame: 0, mirrored: false, x: 0, z: 0, path: 0, pathFrame: 0 };
   let count = 0;
-  let target: number | null = null;
+  let target: [number, number] | null = null;
   let targetSince = 0;
   let pathsSince = 0;
   let reachedAt: number | null = null;
@@ -218,16 +241,17 @@ export function createSpriteController(model: SpriteModel, options: Partial<Spri
     // The first frame of a following path is the last one's end pose (the same state): skip it.
     k = history.length === 1 ? 0 : 1;
   };
-  const distance = () => (target !== null && count > 0 ? Math.abs(frame.x - target) : null);
+  const distance = () => (target !== null && count > 0 ? Math.hypot(frame.x - target[0], frame.z - target[1]) : null);
   restart(o.seed);
 
   const c: SpriteController = {
     model,
     options: o,
     reset(seed = o.seed) { o.seed = seed; restart(seed); },
-    setTarget(x) {
-      if (!Number.isFinite(x)) throw new RangeError(`sprite: the target must be a finite number, got ${x}`);
-      target = x;
+    setTarget(x, z = 0) {
+      if (!Number.isFinite(x) || !Number.isFinite(z)) throw new RangeError(`sprite: the target must be finite numbers, got ${x}, ${z}`);
+      if (z !== 0 && !model.depth) throw new RangeError('sprite: this recording never moves toward or away from the camera, so the sprite can only move along x (give z = 0)');
+      target = [x, z];
       targetSince = count;
       pathsSince = history.length > 0 ? 1 : 0;
       reachedAt = null;
@@ -240,7 +264,7 @@ export function createSpriteController(model: SpriteModel, options: Partial<Spri
       frame.frame = p.frames[k]!;
       frame.mirrored = p.mirrored;
       frame.x = origin[0] + p.track[2 * k]!;
-      frame.y = origin[1] + p.track[2 * k + 1]!;
+      frame.z = origin[1] + p.track[2 * k + 1]!;
       frame.path = p.index;
       frame.pathFrame = k;
       k++;
@@ -269,13 +293,13 @@ export function createSpriteController(model: SpriteModel, options: Partial<Spri
   return c;
 }
 
-/** A walk recorded for drawing: every frame (recording frame, mirrored, x, y) and how it ended. */
+/** A walk recorded for drawing: every frame (recording frame, mirrored, x, z) and how it ended. */
 export interface SpriteWalk {
   /** Recording frame index per played frame. */
   frames: Int32Array;
   mirrored: Uint8Array;
-  /** x, y per played frame, pixels from the stage's origin. */
-  xy: Float64Array;
+  /** x, z per played frame on the floor, pixels from the stage's origin. */
+  xz: Float64Array;
   /** Path index per played frame. */
   path: Int32Array;
   played: number[];
@@ -290,7 +314,8 @@ export interface SpriteWalk {
 export function recordSpriteWalk(c: SpriteController, seconds = 30): SpriteWalk {
   const max = Math.max(1, Math.floor(seconds * c.model.track.fps) + 1);
   const frames = new Int32Array(max), mirrored = new Uint8Array(max), path = new Int32Array(max);
-  const xy = new Float64Array(2 * max);
+  const xz = new Float64Array(2 * max);
+  const off = (i: number) => Math.hypot(xz[2 * i]! - c.target![0], xz[2 * i + 1]! - c.target![1]);
   let n = 0;
   let best = -1;
   let status = c.status();
@@ -298,21 +323,20 @@ export function recordSpriteWalk(c: SpriteController, seconds = 30): SpriteWalk 
   while (n < max) {
     const f = c.step();
     frames[n] = f.frame; mirrored[n] = f.mirrored ? 1 : 0; path[n] = f.path;
-    xy[2 * n] = f.x; xy[2 * n + 1] = f.y;
+    xz[2 * n] = f.x; xz[2 * n + 1] = f.z;
     n++;
     const s = c.status();
     if (s.reached) {
       if (best < 0) { status = s; played = c.played().length; }
-      const d = Math.abs(f.x - c.target!);
-      if (best < 0 || d < Math.abs(xy[2 * best]! - c.target!)) best = n - 1;
+      if (best < 0 || off(n - 1) < off(best)) best = n - 1;
       if (f.pathFrame === c.model.paths[f.path]!.frames.length - 1) break;
     }
   }
   if (best < 0) { status = c.status(); played = c.played().length; }
   const end = best < 0 ? n : best + 1;
-  const d = c.target === null ? null : Math.abs(xy[2 * end - 2]! - c.target);
+  const d = c.target === null ? null : off(end - 1);
   return {
-    frames: frames.slice(0, end), mirrored: mirrored.slice(0, end), xy: xy.slice(0, 2 * end), path: path.slice(0, end),
+    frames: frames.slice(0, end), mirrored: mirrored.slice(0, end), xz: xz.slice(0, 2 * end), path: path.slice(0, end),
     played: [...c.played()].slice(0, played), status: { ...status, distance_px: d },
   };
 }

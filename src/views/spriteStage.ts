@@ -1,15 +1,18 @@
 /**
  * "Drive a sprite" (docs/synthesis.md §10, the thesis's Figure 82): after a camera recording's
  * motion graph is read, its body images — the centred masks — are walked on that graph toward a
- * target on a 2D stage, moved by the recording's centroid track. The walk is
- * src/synthesis/sprite.ts's; this view only draws it (the sprite, its trail x(t) in blue, the
- * target in red) and reads the form and clicks.
+ * target on a 2D floor, moved by the recording's track: the centroid's column across, the feet's
+ * row in depth. The walk is src/synthesis/sprite.ts's; this view only draws it (the stage is the
+ * floor as the camera saw it, three pictures wide: the sprite stands with its feet on its floor
+ * point, its trail x(t) in blue, the target in red) and reads the form and clicks.
  *
  * The section root (`data-testid="sprite-panel"`) carries data-state (idle, walking, done,
- * stopped), data-sprite-x, data-sprite-y (the centroid, pixels from the stage's origin),
- * data-target-x, data-reached, data-paths and data-frame (the recording frame shown).
+ * stopped), data-sprite-x, data-sprite-z (where it stands on the floor, pixels from the start:
+ * right, away from the camera), data-sprite-y (−z: its feet's row, pixels down from the start's),
+ * data-target-x, data-target-z, data-depth (whether the recording moves in depth), data-reached,
+ * data-paths and data-frame (the recording frame shown).
  */
-import { gridSpecFor } from '../camera/grid';
+import { feetBelowCentroid, gridSpecFor } from '../camera/grid';
 import type { MaskSession } from '../camera/session';
 import type { MotionGraph } from '../graph/types';
 import {
@@ -38,10 +41,10 @@ interface Shown {
   /** Source pixels per grid cell, and cells per side. */
   cell: number;
   size: number;
-  /** Screen height (source pixels) of the stage's floor line y = 0: the recording's mean centroid height. */
-  y0: number;
-  /** Below the centroid to the feet, source pixels (the lowest mask row of the first body image). */
-  feet: number;
+  /** The picture row (source pixels) of the start's floor point z = 0: the recording's mean feet row. */
+  foot0: number;
+  /** Per recorded frame, how far below its centroid the body image's feet are (source pixels). */
+  below: Float64Array;
   frames: number;
 }
 
@@ -53,6 +56,7 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
     <h3 class="sprite-title" id="sprite-title">Drive a sprite <span class="muted">(the body images walked on the motion graph)</span></h3>
     <form class="drive-form" data-testid="sprite-target" aria-labelledby="sprite-title" novalidate>
       <label title="Pixels of the camera picture, right (+) or left (−) of where the sprite starts">target x (px) <input name="x" inputmode="decimal" size="6" data-testid="sprite-x"></label>
+      <label title="Depth in pixels of the picture: how far the feet go up (+, away from the camera) or down (−, nearer) from where the sprite starts">z (px, + away) <input name="z" inputmode="decimal" size="5" value="0" data-testid="sprite-z"></label>
       <label title="Length scale ℓ of the Markov weights, β_m = 1/ℓ²">β_m length (px) <input name="lengthScale" inputmode="decimal" size="5" data-testid="sprite-beta"></label>
       <label>seed <input name="seed" inputmode="numeric" size="4" value="1" data-testid="sprite-seed"></label>
       <label class="check"><input type="checkbox" name="random" data-testid="sprite-random"> random walk</label>
@@ -75,8 +79,8 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
   const tileCtx = tile.getContext('2d')!;
 
   let shown: Shown | null = null;
-  let target: number | null = null;
-  /** Where the sprite stands (pixels from the origin) and which body image it shows. */
+  let target: [number, number] | null = null;
+  /** Where the sprite stands on the floor (x, z; pixels from the origin) and which body image it shows. */
   let at: [number, number] = [0, 0];
   let image = { frame: -1, mirrored: false };
   let trail: number[] = [];
@@ -84,19 +88,29 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
 
   const setState = (s: string) => { host.dataset.state = s; go.disabled = s === 'walking'; stopBtn.disabled = s !== 'walking'; };
   const half = () => (shown ? (STAGE_WIDTHS * shown.width) / 2 : 0);
+  /** The depths a target may have: the feet's row anywhere in the picture (none without depth motion). */
+  const depths = (): [number, number] => (shown && shown.model.depth ? [shown.foot0 - shown.height, shown.foot0] : [0, 0]);
+  const distance = (): number | null => (target === null ? null : Math.hypot(at[0] - target[0], at[1] - target[1]));
 
   function draw(): void {
     const s = shown;
     if (!s) return;
     const scale = canvas.width / (STAGE_WIDTHS * s.width);
     const X = (x: number) => (x + half()) * scale;
-    const Y = (y: number) => (s.y0 + y) * scale;
+    /** Screen row of the floor point at depth z (up the picture is away from the camera). */
+    const Z = (z: number) => (s.foot0 - z) * scale;
     ctx.fillStyle = '#f4f2ee';
     ctx.fillRect(0, 0, canvas.width, canvas.height);
-    // The floor: where the sprite's feet stand at y = 0.
-    const floorY = Y(s.feet);
+    // The floor: with depth motion all of the picture's rows (the sprite's feet may stand on any),
+    // with faint lines of equal depth; without, the line under the start's feet and below it.
+    const floorTop = s.model.depth ? 0 : Z(0);
     ctx.fillStyle = '#ddd6c8';
-    ctx.fillRect(0, floorY, canvas.width, canvas.height - floorY);
+    ctx.fillRect(0, floorTop, canvas.width, canvas.height - floorTop);
+    if (s.model.depth) {
+      ctx.strokeStyle = '#cfc6b4';
+      ctx.lineWidth = 1;
+      for (let r = 1; r < 8; r++) { ctx.beginPath(); ctx.moveTo(0, (r * canvas.height) / 8); ctx.lineTo(canvas.width, (r * canvas.height) / 8); ctx.stroke(); }
+    }
     // The picture the camera saw, outlined: the stage's middle third.
     ctx.strokeStyle = '#bbb';
     ctx.setLineDash([4, 4]);
@@ -106,17 +120,18 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
       ctx.strokeStyle = '#d33';
       ctx.lineWidth = 2;
       ctx.beginPath();
-      ctx.ellipse(X(target), floorY, 9, 4, 0, 0, 2 * Math.PI);
-      ctx.moveTo(X(target), floorY);
-      ctx.lineTo(X(target), floorY - 40);
+      ctx.ellipse(X(target[0]), Z(target[1]), 9, 4, 0, 0, 2 * Math.PI);
+      ctx.moveTo(X(target[0]), Z(target[1]));
+      ctx.lineTo(X(target[0]), Z(target[1]) - 40);
       ctx.stroke();
     }
+    // The trail of where it stood: its floor points.
     if (trail.length >= 4) {
       ctx.strokeStyle = '#2f6fdc';
       ctx.lineWidth = 2;
       ctx.beginPath();
-      ctx.moveTo(X(trail[0]!), Y(trail[1]!));
-      for (let k = 2; k < trail.length; k += 2) ctx.lineTo(X(trail[k]!), Y(trail[k + 1]!));
+      ctx.moveTo(X(trail[0]!), Z(trail[1]!));
+      for (let k = 2; k < trail.length; k += 2) ctx.lineTo(X(trail[k]!), Z(trail[k + 1]!));
       ctx.stroke();
     }
     if (image.frame >= 0 && image.frame < s.session.length) {
@@ -134,12 +149,15 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
       tileCtx.putImageData(img, 0, 0);
       const side = n * s.cell * scale;
       ctx.imageSmoothingEnabled = false;
-      ctx.drawImage(tile, X(at[0]) - side / 2, Y(at[1]) - side / 2, side, side);
+      // The body image's centroid stands above its feet, which stand on the floor point.
+      const below = s.below[image.frame]!;
+      ctx.drawImage(tile, X(at[0]) - side / 2, Z(at[1]) - (Number.isFinite(below) ? below : 0) * scale - side / 2, side, side);
     }
     host.dataset.spriteX = at[0].toFixed(2);
-    host.dataset.spriteY = at[1].toFixed(2);
+    host.dataset.spriteZ = at[1].toFixed(2);
+    host.dataset.spriteY = (at[1] === 0 ? 0 : -at[1]).toFixed(2);
     host.dataset.frame = String(image.frame);
-    if (target !== null) host.dataset.targetX = String(target); else delete host.dataset.targetX;
+    if (target !== null) { host.dataset.targetX = String(target[0]); host.dataset.targetZ = String(target[1]); } else { delete host.dataset.targetX; delete host.dataset.targetZ; }
   }
 
   function stop(text?: string): void {
@@ -160,13 +178,13 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
     const n = w.frames.length;
     const tick = () => {
       const k = Math.min(n - 1, Math.floor(((performance.now() - t0) / 1000) * fps * speed));
-      for (let i = shownUpTo + 1; i <= k; i++) trail.push(w.xy[2 * i]!, w.xy[2 * i + 1]!);
+      for (let i = shownUpTo + 1; i <= k; i++) trail.push(w.xz[2 * i]!, w.xz[2 * i + 1]!);
       shownUpTo = k;
-      at = [w.xy[2 * k]!, w.xy[2 * k + 1]!];
+      at = [w.xz[2 * k]!, w.xz[2 * k + 1]!];
       image = { frame: w.frames[k]!, mirrored: w.mirrored[k] === 1 };
       draw();
       if (k < n - 1) {
-        const d = target === null ? null : Math.abs(at[0] - target);
+        const d = distance();
         status.textContent = d === null ? 'walking at random…' : `walking… (distance ${d.toFixed(0)} px)`;
         raf = requestAnimationFrame(tick);
         return;
@@ -180,22 +198,25 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
     raf = requestAnimationFrame(tick);
   }
 
-  function run(x: number | null): void {
+  function run(x: number | null, z: number): void {
     const s = shown;
     if (!s) return;
     if (s.session.length < s.frames) { status.textContent = 'The recording changed since its motion graph was read: read the graph again.'; return; }
     const random = field('random').checked;
     const lengthScale = Number(field('lengthScale').value);
     const seed = Number(field('seed').value);
-    for (const n of ['x', 'lengthScale', 'seed']) field(n).removeAttribute('aria-invalid');
+    for (const n of ['x', 'z', 'lengthScale', 'seed']) field(n).removeAttribute('aria-invalid');
     const refuse = (name: string, text: string) => { field(name).setAttribute('aria-invalid', 'true'); field(name).focus(); status.textContent = text; };
     const lim = half();
     if (!random && (x === null || !Number.isFinite(x) || Math.abs(x) > lim)) { refuse('x', `target x expects a number of pixels between ${-lim.toFixed(0)} and ${lim.toFixed(0)}`); return; }
+    const [near, far] = depths();
+    if (!random && !s.model.depth && z !== 0) { refuse('z', 'this recording never moves toward or away from the camera: the sprite can only move along x (z = 0)'); return; }
+    if (!random && (!Number.isFinite(z) || z < near || z > far)) { refuse('z', `z expects a number of pixels between ${near.toFixed(0)} and ${far.toFixed(0)}`); return; }
     if (!(lengthScale > 0) || !Number.isFinite(lengthScale)) { refuse('lengthScale', 'β_m length expects a positive number of pixels'); return; }
     if (!Number.isInteger(seed) || seed < 0) { refuse('seed', 'seed expects a whole number ≥ 0'); return; }
-    target = random ? null : x;
+    target = random ? null : [x!, z];
     const c = createSpriteController(s.model, { seed, lengthScale_px: lengthScale, mode: random ? 'random' : 'target', start: at });
-    if (target !== null) c.setTarget(target);
+    if (target !== null) c.setTarget(target[0], target[1]);
     trail = [at[0], at[1]];
     play(recordSpriteWalk(c, 30), s.model.track.fps);
   }
@@ -203,10 +224,11 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
   form.addEventListener('submit', (e) => {
     e.preventDefault();
     const v = field('x').value.trim();
-    run(v === '' ? null : Number(v));
+    const z = field('z').value.trim();
+    run(v === '' ? null : Number(v), z === '' ? 0 : Number(z));
   });
   stopBtn.addEventListener('click', () => {
-    const d = target === null ? null : Math.abs(at[0] - target);
+    const d = distance();
     stop(d === null ? 'stopped' : `stopped (distance ${d.toFixed(0)} px)`);
     host.dataset.reached = String(d !== null && shown !== null && d <= defaultSpriteOptions(shown.model.track).reach_px);
   });
@@ -214,9 +236,13 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
     if (!shown || host.dataset.state === 'walking') return;
     const r = canvas.getBoundingClientRect();
     const x = ((e.clientX - r.left) / r.width) * STAGE_WIDTHS * shown.width - half();
+    // The clicked row is a floor point's depth; without depth motion only x counts.
+    const [near, far] = depths();
+    const z = Math.min(far, Math.max(near, Math.round(shown.foot0 - ((e.clientY - r.top) / r.height) * shown.height)));
     field('x').value = x.toFixed(0);
+    field('z').value = String(z);
     field('random').checked = false;
-    run(Math.round(x));
+    run(Math.round(x), z);
   });
 
   return {
@@ -224,14 +250,18 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
     setRecording(session, graph, picture) {
       stop();
       const n = session.length;
-      const cx = new Float64Array(n), cy = new Float64Array(n);
-      let sumY = 0, seen = 0, first = -1;
+      const spec = gridSpecFor(picture.width, picture.height, session.gridSize);
+      const cx = new Float64Array(n), cy = new Float64Array(n), foot = new Float64Array(n), below = new Float64Array(n);
+      let sumFoot = 0, seen = 0, first = -1;
       for (let f = 0; f < n; f++) {
         const info = session.frame(f);
-        const ok = info.area > 0 && Number.isFinite(info.cx) && Number.isFinite(info.cy);
+        below[f] = info.area > 0 ? feetBelowCentroid(session.grid(f), spec) : NaN;
+        const ok = info.area > 0 && Number.isFinite(info.cx) && Number.isFinite(info.cy) && Number.isFinite(below[f]!);
         cx[f] = ok ? info.cx : NaN;
         cy[f] = ok ? info.cy : NaN;
-        if (ok) { sumY += info.cy; seen++; if (first < 0) first = f; }
+        // Where the feet meet the floor in the picture: the depth coordinate (docs/synthesis.md §10).
+        foot[f] = ok ? info.cy + below[f]! : NaN;
+        if (ok) { sumFoot += foot[f]!; seen++; if (first < 0) first = f; }
       }
       host.hidden = false;
       target = null;
@@ -240,7 +270,7 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
       delete host.dataset.reached;
       let model: SpriteModel;
       try {
-        model = buildSpriteModel(graph, { cx, cy, fps: session.fps(), width: picture.width });
+        model = buildSpriteModel(graph, { cx, cy, foot, fps: session.fps(), width: picture.width });
       } catch (e) {
         shown = null;
         status.textContent = `The sprite cannot be driven: ${e instanceof Error ? e.message : String(e)}`;
@@ -248,15 +278,12 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
         go.disabled = true;
         return;
       }
-      const spec = gridSpecFor(picture.width, picture.height, session.gridSize);
       const size = session.gridSize;
       tile.width = tile.height = size;
-      let feet = picture.height / 3;
-      if (first >= 0) {
-        const g = session.grid(first);
-        for (let j = size - 1; j >= 0; j--) if (g.subarray(j * size, (j + 1) * size).some((v) => v)) { feet = (j + 1 - size / 2) * spec.cell; break; }
-      }
-      shown = { session, model, width: picture.width, height: picture.height, cell: spec.cell, size, y0: seen ? sumY / seen : picture.height / 2, feet, frames: n };
+      shown = { session, model, width: picture.width, height: picture.height, cell: spec.cell, size, foot0: seen ? sumFoot / seen : (5 * picture.height) / 6, below, frames: n };
+      host.dataset.depth = String(model.depth);
+      field('z').disabled = !model.depth;
+      field('z').value = '0';
       canvas.height = Math.round((CANVAS_WIDTH * picture.height) / (STAGE_WIDTHS * picture.width));
       const d = defaultSpriteOptions(model.track);
       if (!field('lengthScale').value) field('lengthScale').value = d.lengthScale_px.toFixed(0);
@@ -269,7 +296,8 @@ export function mountSpriteStage(host: HTMLElement): SpriteStage {
         status.textContent = 'The sprite cannot be driven: no path of this graph can follow another in a cycle (record a movement repeated a few times).';
         return;
       }
-      status.textContent = `Ready: ${model.paths.length} paths${model.pruned ? ` (${model.pruned} left out: the walk could not come back from them)` : ''}. Type a target or click the stage.`;
+      status.textContent = `Ready: ${model.paths.length} paths${model.pruned ? ` (${model.pruned} left out: the walk could not come back from them)` : ''}. Type a target or click the stage.`
+        + (model.depth ? '' : ' This recording never moves toward or away from the camera: the sprite can only move along x.');
     },
     clear() {
       stop();

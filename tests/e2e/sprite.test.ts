@@ -1,10 +1,12 @@
 /**
  * "Drive a sprite" in the camera panel, end to end: Chromium's fake webcam plays the synthetic
- * performer swaying sideways while raising both arms; after a recording and its motion graph,
- * the body images are walked toward a target typed into the form, then toward one clicked on
- * the stage. Ground truth: the targets themselves — the sprite's centroid (data-sprite-x) must
- * end within reach of each (a 24th of the picture's width), though the performer never moved
- * more than 12 % of the width from the middle. How long it takes is not asserted.
+ * performer swaying sideways and walking toward and away from the camera while raising both
+ * arms; after a recording and its motion graph, the body images are walked toward a target
+ * typed into the form, then toward one clicked on the stage off the x axis (farther from the
+ * camera). Ground truth: the targets themselves — where the sprite stands on the floor
+ * (data-sprite-x, data-sprite-z) must end within reach of each (a 24th of the picture's width),
+ * though the performer never moved more than 12 % of the width from the middle nor its feet
+ * more than 8 % of the height. How long it takes is not asserted.
  */
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -15,7 +17,7 @@ import type { Performance } from '../../src/camera/figure';
 import { ARTIFACTS, closeSession, openBrowser, type Session } from './browser';
 import { takeCleanBackground, writeFakeWebcam } from './fakeWebcam';
 
-const PERF: Performance = { width: 640, height: 480, fps: 30, emptyFrames: 45, symmetricFrames: 240, oneArmFrames: 0 };
+const PERF: Performance = { width: 640, height: 480, fps: 30, emptyFrames: 45, symmetricFrames: 240, oneArmFrames: 0, depth: 0.08 };
 const REACH = PERF.width / 24;
 /** Frames recorded: most of one loop of the clip. */
 const RECORDED = 200;
@@ -60,6 +62,9 @@ it('walks the recording’s body images to a typed target and to a clicked one',
   await page.click('[data-testid="camera-graph"]');
   await page.waitForFunction(() => /^Ready: \d+ paths/.test(document.querySelector('[data-testid="sprite-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 100 });
   console.log(`[sprite e2e] ${await page.textContent('[data-testid="sprite-status"]')}`);
+  // The performer walks in depth: the sprite can be steered on the whole floor.
+  expect((await sprite(page)).depth).toBe('true');
+  expect(await page.textContent('[data-testid="sprite-status"]')).not.toMatch(/only move along x/);
 
   // The walk is computed before it plays; played 8× faster, it ends the same.
   await page.selectOption('[data-testid="sprite-speed"]', '8');
@@ -74,23 +79,28 @@ it('walks the recording’s body images to a typed target and to a clicked one',
   expect(status).toMatch(/^reached target in \d+\.\d s \(\d+ paths?\)$/);
   expect(d.reached).toBe('true');
   expect(Number(d.targetX)).toBe(typed);
-  expect(Math.abs(Number(d.spriteX) - typed)).toBeLessThanOrEqual(REACH);
+  expect(Math.hypot(Number(d.spriteX) - typed, Number(d.spriteZ))).toBeLessThanOrEqual(REACH);
   expect(Number(d.frame)).toBeGreaterThanOrEqual(0);
   await page.locator('[data-testid="sprite-panel"]').scrollIntoViewIfNeeded();
   await page.locator('[data-testid="sprite-panel"]').screenshot({ path: join(ARTIFACTS, 'sprite-typed-target.png') });
 
-  // ---- a target clicked on the stage: a sixth of the stage from its left edge (−1 picture width)
+  // ---- a target clicked on the stage: a sixth of the stage from its left edge (−1 picture width),
+  // 60 % of the way down the picture: above the feet's row, that is farther from the camera
   const canvas = page.locator('[data-testid="sprite-canvas"]');
   const box = (await canvas.boundingBox())!;
-  await canvas.click({ position: { x: box.width / 6, y: box.height * 0.8 } });
+  await canvas.click({ position: { x: box.width / 6, y: box.height * 0.6 } });
   d = await walkDone(page);
-  const clicked = Number(d.targetX);
-  console.log(`[sprite e2e] clicked x = ${clicked}: ${await page.textContent('[data-testid="sprite-status"]')}; ends at ${d.spriteX} px`);
+  const clicked = [Number(d.targetX), Number(d.targetZ)] as const;
+  console.log(`[sprite e2e] clicked (${clicked.join(', ')}): ${await page.textContent('[data-testid="sprite-status"]')}; ends at (${d.spriteX}, ${d.spriteZ}) px`);
   // A sixth of a stage three pictures wide, centred on the start: one picture width to the left.
-  expect(clicked).toBeCloseTo(-PERF.width, -1);
-  expect(Number(await page.inputValue('[data-testid="sprite-x"]'))).toBeCloseTo(clicked, 0);
+  expect(clicked[0]).toBeCloseTo(-PERF.width, -1);
+  // The feet stand at 78 % of the picture's height (±8 %): 60 % is 58–134 px farther away.
+  expect(clicked[1]).toBeGreaterThan(0.18 * PERF.height - 0.08 * PERF.height - 2);
+  expect(clicked[1]).toBeLessThan(0.18 * PERF.height + 0.08 * PERF.height + 2);
+  expect(Number(await page.inputValue('[data-testid="sprite-x"]'))).toBeCloseTo(clicked[0], 0);
+  expect(Number(await page.inputValue('[data-testid="sprite-z"]'))).toBe(clicked[1]);
   expect(d.reached).toBe('true');
-  expect(Math.abs(Number(d.spriteX) - clicked)).toBeLessThanOrEqual(REACH);
+  expect(Math.hypot(Number(d.spriteX) - clicked[0], Number(d.spriteZ) - clicked[1])).toBeLessThanOrEqual(REACH);
   await page.locator('[data-testid="sprite-panel"]').screenshot({ path: join(ARTIFACTS, 'sprite-clicked-target.png') });
 
   // ---- a bad target is refused by name, and the sprite stays where it is

@@ -1,13 +1,14 @@
 /**
  * The sprite (docs/synthesis.md §10): a body-image recording of the synthetic performer — who
- * sways sideways while raising both arms, then one — driven on its motion graph toward targets
- * on the floor. The performer's drawn poses are the truth: where the sprite stands must follow
- * the drawn body axis frame by frame, and the controller must reach targets the recording
- * itself never went to.
+ * sways sideways while raising both arms, then one, and in a second recording also walks toward
+ * and away from the camera — driven on its motion graph toward targets on the floor. The
+ * performer's drawn poses are the truth: where the sprite stands must follow the drawn body axis
+ * and the drawn feet frame by frame, and the controller must reach targets the recording itself
+ * never went to; without depth motion it can only move along x, and says so.
  */
 import { describe, expect, it } from 'vitest';
 import { figureMask, performancePose, type Performance } from '../../src/camera/figure';
-import { centredGrid, centroid, gridSpecFor, maskMoments } from '../../src/camera/grid';
+import { centredGrid, centroid, feetBelowCentroid, gridSpecFor, maskMoments } from '../../src/camera/grid';
 import { bodyImageGraph } from '../../src/camera/graph';
 import { loadMasksKernelNode } from '../../src/node/masksKernelNode';
 import { buildSpriteModel, createSpriteController, defaultSpriteOptions, recordSpriteWalk, spriteRow, type SpriteTrack } from '../../src/synthesis';
@@ -17,26 +18,29 @@ const H = 240;
 const PERF: Performance = { width: W, height: H, fps: 30, emptyFrames: 8, symmetricFrames: 240, oneArmFrames: 120 };
 const N = PERF.emptyFrames + PERF.symmetricFrames + PERF.oneArmFrames;
 
-function recording() {
+/** The performance recorded as the camera panel records it: centred grids, centroids, the feet's row under each. */
+function recording(perf: Performance) {
   const spec = gridSpecFor(W, H, 96);
   const k = loadMasksKernelNode();
   k.configure(96);
-  const cx = new Float64Array(N), cy = new Float64Array(N);
+  const cx = new Float64Array(N), cy = new Float64Array(N), foot = new Float64Array(N);
   for (let f = 0; f < N; f++) {
-    const pose = performancePose(PERF, f);
+    const pose = performancePose(perf, f);
     const mask = pose ? figureMask(pose, W, H) : new Uint8Array(W * H);
-    k.setFrameGrid(f, centredGrid(mask, W, H, spec).grid);
+    const grid = centredGrid(mask, W, H, spec).grid;
+    k.setFrameGrid(f, grid);
     const c = centroid(maskMoments(mask, W, H));
     cx[f] = c.x; cy[f] = c.y;
+    foot[f] = c.y + feetBelowCentroid(grid, spec);
   }
   const z = new Float32Array(N * N), zs = new Float32Array(N * N);
   k.tile({ i0: 0, i1: N, j0: 0, j1: N }, z, zs);
-  const analysis = bodyImageGraph(z, zs, N, PERF.fps);
-  const track: SpriteTrack = { cx, cy, fps: PERF.fps, width: W };
-  return { graph: analysis.graph, track };
+  const analysis = bodyImageGraph(z, zs, N, perf.fps);
+  const track: SpriteTrack = { cx, cy, foot, fps: perf.fps, width: W };
+  return { graph: analysis.graph, track, cell: spec.cell };
 }
 
-const rec = recording();
+const rec = recording(PERF);
 
 describe('a body-image recording drives a sprite', () => {
   const model = buildSpriteModel(rec.graph, rec.track);
@@ -91,7 +95,7 @@ describe('a body-image recording drives a sprite', () => {
         if (w.status.reached) {
           reached++;
           // It ends where it arrived: within reach of the target.
-          expect(Math.abs(w.xy[w.xy.length - 2]! - target)).toBeLessThanOrEqual(c.options.reach_px);
+          expect(Math.hypot(w.xz[w.xz.length - 2]! - target, w.xz[w.xz.length - 1]!)).toBeLessThanOrEqual(c.options.reach_px);
           expect(w.status.distance_px!).toBeLessThanOrEqual(c.options.reach_px);
         }
         times.push(w.status.text);
@@ -102,7 +106,7 @@ describe('a body-image recording drives a sprite', () => {
   });
 
   it('steers where the random walk only wanders: P prefers the paths that move toward the target', () => {
-    const row = spriteRow(model, null, [0, 0], 200, defaultSpriteOptions(rec.track));
+    const row = spriteRow(model, null, [0, 0], [200, 0], defaultSpriteOptions(rec.track));
     let towards = 0;
     row.paths.forEach((j, k) => { if (model.paths[j]!.move[0] > 0) towards += row.p[k]!; });
     expect(towards).toBeGreaterThan(0.9);
@@ -116,8 +120,63 @@ describe('a body-image recording drives a sprite', () => {
   });
 
   it('refuses a graph of another recording and a bad target', () => {
-    const short: SpriteTrack = { ...rec.track, cx: Array.from(rec.track.cx).slice(0, 20), cy: Array.from(rec.track.cy).slice(0, 20) };
+    const cut = (v: ArrayLike<number>) => Array.from(v).slice(0, 20);
+    const short: SpriteTrack = { ...rec.track, cx: cut(rec.track.cx), cy: cut(rec.track.cy), foot: cut(rec.track.foot!) };
     expect(() => buildSpriteModel(rec.graph, short)).toThrow(/not in the recording/);
     expect(() => createSpriteController(model).setTarget(NaN)).toThrow(/finite/);
+  });
+
+  it('never moves in depth (the performer stays at one distance), so it can only be driven along x, and says so', () => {
+    // The feet's row changes only by the grid's rounding, less than the reach.
+    expect(model.depthSpan_px).toBeLessThan(defaultSpriteOptions(rec.track).reach_px);
+    expect(model.depth).toBe(false);
+    expect(() => createSpriteController(model).setTarget(50, 40)).toThrow(/only move along x/);
+    const c = createSpriteController(model, { seed: 1 });
+    c.setTarget(50, 0);
+    expect(c.target).toEqual([50, 0]);
+  });
+});
+
+describe('a recording whose performer also walks toward and away from the camera', () => {
+  const DEPTH: Performance = { ...PERF, depth: 0.08 };
+  const deep = recording(DEPTH);
+  const model = buildSpriteModel(deep.graph, deep.track);
+  const feetRow = (f: number) => { const p = performancePose(DEPTH, f)!; return p.top + p.height; };
+
+  it('reads its depth off the feet: within a path, z rises as the drawn feet go up the picture', () => {
+    console.log(`[sprite depth] ${deep.graph.nodes.length} states: ${model.paths.length} paths kept, depth span ${model.depthSpan_px.toFixed(0)} px`);
+    expect(model.depth).toBe(true);
+    const c = createSpriteController(model, { seed: 2 });
+    let worst = 0;
+    let last: { path: number; z: number; row: number } | null = null;
+    for (let s = 0; s < 300; s++) {
+      const f = c.step();
+      const row = feetRow(f.frame);
+      if (last && last.path === f.path) worst = Math.max(worst, Math.abs((f.z - last.z) + (row - last.row)));
+      last = { path: f.path, z: f.z, row };
+    }
+    // To within the grid's cell (the feet's row is read off the centred grid) and the centroid's rounding.
+    expect(worst).toBeLessThanOrEqual(deep.cell + 1);
+  });
+
+  it('reaches targets off the x axis, nearer and farther than the recording went, in at least 4 of 5 seeded runs', () => {
+    const span = model.depthSpan_px;
+    for (const target of [[W / 2, 2 * span], [-W / 2, -2 * span], [0, 3 * span]] as const) {
+      let reached = 0;
+      const texts: string[] = [];
+      for (let seed = 1; seed <= 5; seed++) {
+        const c = createSpriteController(model, { seed });
+        c.setTarget(target[0], target[1]);
+        const w = recordSpriteWalk(c, 30);
+        if (w.status.reached) {
+          reached++;
+          const n = w.xz.length;
+          expect(Math.hypot(w.xz[n - 2]! - target[0], w.xz[n - 1]! - target[1])).toBeLessThanOrEqual(c.options.reach_px);
+        }
+        texts.push(w.status.text);
+      }
+      console.log(`[sprite depth] target (${target[0].toFixed(0)}, ${target[1].toFixed(0)}) px: ${texts.join('; ')}`);
+      expect(reached, texts.join('; ')).toBeGreaterThanOrEqual(4);
+    }
   });
 });
