@@ -4,6 +4,8 @@
 
 /** Radians per degree. */
 export const DEG = Math.PI / 180;
+/** Degrees per radian (the writers of AMC and BVH, whose angles are degrees). */
+export const DEGREES_PER_RADIAN = 180 / Math.PI;
 
 /**
  * U+0305 COMBINING OVERLINE: the bar over a symmetric state's or path's letters in the

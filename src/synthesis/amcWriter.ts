@@ -9,8 +9,8 @@ import type { AsfSkeleton } from '../mocap/asf';
 import type { Clip } from '../mocap/types';
 import { qconj, qeuler, qmul, readQuat } from '../mocap/quat';
 import { eulerAngles } from './euler';
+import { DEGREES_PER_RADIAN } from '../lib/constants';
 
-const DEG = 180 / Math.PI;
 const AXIS_OF: Record<string, 0 | 1 | 2> = { X: 0, Y: 1, Z: 2 };
 
 export function writeAmc(clip: Clip, sk: AsfSkeleton, comment = 'synthesized by performance-physics'): string {
@@ -20,7 +20,7 @@ export function writeAmc(clip: Clip, sk: AsfSkeleton, comment = 'synthesized by 
   const nb = sk.bones.length;
   const C = sk.bones.map((bone, b) => (b === 0 ? qeuler(sk.rootAxisOrder, sk.rootOrientation) : qeuler(bone.axisOrder, bone.axis)));
   const rootRot = sk.rootOrder.filter((ch) => ch[0] === 'R').map((ch) => AXIS_OF[ch[1]!]!);
-  const scale = sk.angleUnit === 'rad' ? 1 : DEG;
+  const scale = sk.angleUnit === 'rad' ? 1 : DEGREES_PER_RADIAN;
   const lines: string[] = [`# ${comment}`, ':FULLY-SPECIFIED', sk.angleUnit === 'rad' ? ':RADIANS' : ':DEGREES'];
   for (let f = 0; f < clip.nFrames; f++) {
     lines.push(String(f + 1));

@@ -2,19 +2,13 @@
  * Smoothing a transition between two paths (docs/synthesis.md §5.2), per joint on its rotation:
  *
  * - **slerp**: a cross-fade over the window from the old path (played on past its end) to the new
- *   one, q = slerp(q_old, q_new, w) with the ease w = 6u⁵ − 15u⁴ + 10u³ (zero slope at both ends);
+ *   one, q = slerp(q_old, q_new, w) with the ease w = 6u⁵ − 15u⁴ + 10u³ (zero slope at both ends; `ease` in src/mocap/synth/math.ts);
  * - **inertialisation** (Bollo, "Inertialization: high-performance animation transitions in
  *   Gears of War", GDC 2018): the new path plays at once, carrying the rotation o that took its
  *   first pose to the old path's last, decayed to nothing along a quintic x(t) that starts with
  *   the old motion's velocity and ends at rest: q = exp(x(t) â) · q_new.
  */
 import type { Quat } from '../mocap/quat';
-
-/** The ease weight 6u⁵ − 15u⁴ + 10u³ on [0, 1]. */
-export function ease(u: number): number {
-  const x = u <= 0 ? 0 : u >= 1 ? 1 : u;
-  return x * x * x * (x * (6 * x - 15) + 10);
-}
 
 /** Writes slerp(a, b, w) of the quaternions at a[ia], b[ib] into out[io] (shortest arc). */
 export function slerpInto(a: ArrayLike<number>, ia: number, b: ArrayLike<number>, ib: number, w: number, out: { [i: number]: number }, io: number): void {

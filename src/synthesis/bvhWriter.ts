@@ -8,8 +8,8 @@
 import type { Clip } from '../mocap/types';
 import { readQuat } from '../mocap/quat';
 import { eulerAngles } from './euler';
+import { DEGREES_PER_RADIAN } from '../lib/constants';
 
-const DEG = 180 / Math.PI;
 
 interface Node { joint: number; offset: [number, number, number]; children: Node[]; endSite: [number, number, number] | null }
 
@@ -62,7 +62,7 @@ export function writeBvh(clip: Clip): string {
     for (const j of order) {
       // R = Rx · Ry · Rz is "about z first, then y, then x" in the parsers' fixed-axes terms.
       const [z, y, x] = eulerAngles(readQuat(clip.rotations, (f * nj + j) * 4), [2, 1, 0]);
-      row.push(x! * DEG, y! * DEG, z! * DEG);
+      row.push(x! * DEGREES_PER_RADIAN, y! * DEGREES_PER_RADIAN, z! * DEGREES_PER_RADIAN);
     }
     out.push(row.map(String).join(' '));
   }

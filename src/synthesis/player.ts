@@ -7,7 +7,8 @@
  * they are continuous by construction.
  */
 import { qaxis, qmul, readQuat, writeQuat, type Quat } from '../mocap/quat';
-import { angularStep, axisAngle, decayAt, ease, offsetDecay, slerpInto, type OffsetDecay } from './blend';
+import { ease } from '../mocap/synth/math';
+import { angularStep, axisAngle, decayAt, offsetDecay, slerpInto, type OffsetDecay } from './blend';
 import { Placement } from './floor';
 import { footJoints, lowestJoint } from './feet';
 import { legsOf, reachWithLeg, type Leg } from './legReach';
