@@ -29,7 +29,6 @@ const LABEL_NOT_YET: Record<string, string> = {
 
 /** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
 const SHAPE_NOT_YET: Record<string, string> = {
-  '13_30 Twist 217': 'one and a half twists: x̄b* is run both ways, but bx̄ is not found to be its mirror (both hug the axis: D* 12.9° against D 12.3°)',
   '13_30 KneeRaise 805': 'the standing poses between raises differ by 15–18° (two symmetric states), and only one knee top is retraced closely enough to read as a turn: no path is run both ways',
   '13_31 Twist 1': LABEL_NOT_YET['13_31 Twist 1']!,
   '13_31 KneeRaise 397': 'left, right, right, left: the raises on one side are not mirrored by the next',
@@ -38,7 +37,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
   '13_31 ArmCircle 2053': 'the circles change size: their returns spread over more than the tolerance',
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
-  '13_30 Jog 1933': 'no turns are read over the first 1.5 s (the knee tops come back only where the anti-diagonal crosses the parallel line), and the passes drift apart into two symmetric states',
   '14_14 ArmCircle 2281': 'the circles change size and tempo (0.75–1.1 s) and turn round half-way: the chain of the cycle\'s returns breaks after one or two',
 };
 

@@ -3,8 +3,8 @@
  * following a real subject's drift; fragments at the clip's ends dropped; excursions from a
  * dwelling state folded into loops of it.
  */
-import { DRIFT, RECENT_VISITS, departs, sameSide } from './rules';
-import type { GraphInput, Visit } from './types';
+import { DRIFT, RECENT_VISITS, departs, sameSideOff } from './rules';
+import type { GraphInput, Visit, VisitKind } from './types';
 
 /**
  * The clusters of visits (indices into `visits`; an emptied cluster is no state), each visit's
@@ -49,8 +49,9 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
       }
       const w = visits[nearest]!;
       const first = visits[ks[0]!]!;
-      const alike = v.pass || w.pass ? v.pass === w.pass : sameSide(m, v.t, w.t, g.clusterDist) && sameSide(m, v.t, first.t, g.clusterDist);
-      const drift = (v.kind === 'turn' || v.kind === 'still') && ks.every((u) => visits[u]!.kind === v.kind) && alike && worst <= 4 * g.clusterDist;
+      const alike = v.pass || w.pass ? v.pass === w.pass : sameSideOff(m, v.t, w.t, g.clusterDist, g.symDist) && sameSideOff(m, v.t, first.t, g.clusterDist, g.symDist);
+      const kind = kindOf(v);
+      const drift = (kind === 'turn' || kind === 'still') && ks.every((u) => kindOf(visits[u]!) === kind) && alike && worst <= 4 * g.clusterDist;
       const joins = worst <= g.clusterDist || (drift && near <= DRIFT * g.clusterDist);
       if (joins && near < bestD) { bestD = near; best = c; }
     }
@@ -59,6 +60,11 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
     v.node = best;
   }
   return clusters;
+}
+
+/** A reflected return is the visit it reflects seen again (§6.1): its drift is that visit's. */
+function kindOf(v: Visit): VisitKind {
+  return v.reflects ?? v.kind;
 }
 
 /**

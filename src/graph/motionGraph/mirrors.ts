@@ -46,11 +46,29 @@ function orient(s: Edge['spans'][number]): Int32Array {
 }
 
 /**
+ * How far a path is from another's mirror: the D* distance of their traversals, measured above
+ * what the mirror reads at a symmetric end they share. A real pass through symmetry keeps an
+ * asymmetry, and every pair of poses mirrored about it carries about that offset (§4.2):
+ * D*(Ψ_i, WΨ_j) ≈ D*(x, x') + what the mirror fails to explain, x and x' the two traversals'
+ * frames at the symmetric state. Without it, the short paths of a jog from its passes to the
+ * knee tops, mirrors of each other, read as no closer to the mirror than to themselves.
+ */
+function mirrorDistance(g: GraphInput, states: States, e: Edge, ref: Int32Array, other: Int32Array): number {
+  const { Dstar, n } = g.m;
+  const L = ref.length - 1;
+  let floor = Infinity;
+  if (states.symmetric[e.from]) floor = Math.min(floor, Dstar[ref[0]! * n + other[0]!]!);
+  if (states.symmetric[e.to]) floor = Math.min(floor, Dstar[ref[L]! * n + other[L]!]!);
+  const d = pathDistance(Dstar, n, ref, other);
+  return floor === Infinity ? d : Math.max(0, d - floor);
+}
+
+/**
  * (xy)* runs from X* to Y* (or back, when either is reversible) and looks more like the mirror
  * of xy than like xy itself: D* distance under 2 d(θ½) and under 0.7 of the D distance.
  */
 function pairByStates(g: GraphInput, edges: Edge[], states: States, edgeMirror: Int32Array, edgeSym: boolean[]): void {
-  const { D, Dstar, n } = g.m;
+  const { D, n } = g.m;
   for (let x = 0; x < edges.length; x++) {
     if (edgeMirror[x]! >= 0 || edgeSym[x]) continue;
     const e = edges[x]!;
@@ -69,7 +87,7 @@ function pairByStates(g: GraphInput, edges: Edge[], states: States, edgeMirror: 
       let other = orient(f.spans[0]!);
       if (!fwd) other = reverse(other);
       // It looks more like the mirror of xy than like xy itself, and is close to it.
-      const d = pathDistance(Dstar, n, ref, other);
+      const d = mirrorDistance(g, states, e, ref, other);
       if (d <= 2 * g.proximity && d < MIRROR_PATH * pathDistance(D, n, ref, other) && d < bestD) { bestD = d; best = y; }
     }
     if (best >= 0) { edgeMirror[x] = best; edgeMirror[best] = x; }
@@ -83,7 +101,7 @@ function pairByStates(g: GraphInput, edges: Edge[], states: States, edgeMirror: 
  * asymmetric ends become mirror pairs. A symmetric end is its own mirror.
  */
 function pairWholePaths(g: GraphInput, edges: Edge[], states: States, edgeMirror: Int32Array, edgeSym: boolean[]): void {
-  const { D, Dstar, n } = g.m;
+  const { D, n } = g.m;
   const { symmetric, mirror } = states;
   const endsMirror = (a: number, b: number) => (symmetric[a]! || symmetric[b]!)
     ? a === b && symmetric[a]!
@@ -103,7 +121,7 @@ function pairWholePaths(g: GraphInput, edges: Edge[], states: States, edgeMirror
         if (!endsMirror(e.from, ff) || !endsMirror(e.to, ft)) continue;
         const ref = orient(e.spans[0]!);
         const other = flip ? reverse(orient(f.spans[0]!)) : orient(f.spans[0]!);
-        const d = pathDistance(Dstar, n, ref, other);
+        const d = mirrorDistance(g, states, e, ref, other);
         if (d <= 2 * g.proximity && d < MIRROR_PATH * pathDistance(D, n, ref, other) && d < bestD) { bestD = d; best = y; bestFlip = flip; }
       }
     }

@@ -36,6 +36,18 @@ export function sameSide(m: Matrices, u: number, v: number, tol: number): boolea
   return Math.abs(angleOfDistance(m.Dstar[u * m.n + u]!) - angleOfDistance(m.Dstar[v * m.n + v]!)) <= angleOfDistance(tol);
 }
 
+/**
+ * Two turns on one side of the symmetry axis, for following a state's drift: as far from the
+ * axis (`sameSide`), or both off it (D*_tt over d(θ_s)) and each far nearer the other than the
+ * other's mirror (D ≤ ½ D*) — a knee that comes up higher each time moves away from the axis,
+ * yet stays on its side.
+ */
+export function sameSideOff(m: Matrices, u: number, v: number, tol: number, symDist: number): boolean {
+  if (sameSide(m, u, v, tol)) return true;
+  const { D, Dstar, n } = m;
+  return Dstar[u * n + u]! > symDist && Dstar[v * n + v]! > symDist && D[u * n + v]! <= 0.5 * Dstar[u * n + v]!;
+}
+
 /** Has the path left u's state between u and v (so v is a return, not the same dwell)? */
 export function departs(D: Float32Array, n: number, u: Visit, v: Visit, tol: number): boolean {
   const row = u.t * n;

@@ -20,6 +20,8 @@ export interface Visit {
   node: number;
   /** A mirrored turning point: the path passes through symmetry here (anti-palindrome). */
   pass?: boolean;
+  /** A reflected return (§6.1): the kind of the visit it is the reflection of. */
+  reflects?: VisitKind;
 }
 
 export interface CycleAnchor {

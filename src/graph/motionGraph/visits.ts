@@ -77,7 +77,7 @@ function reflectedReturns(m: Matrices, visits: Visit[], g: GraphInput): Visit[] 
       }
       if (best < 0) continue;
       const ok = p.mirrored ? mirrorLike(bestV, D[u.t * n + best]!, g.proximity) : bestV <= g.clusterDist;
-      if (ok) out.push({ t: best, a: best, b: best, kind: 'return', node: -1 });
+      if (ok) out.push({ t: best, a: best, b: best, kind: 'return', node: -1, pass: u.pass, reflects: u.kind });
     }
   }
   return out;
