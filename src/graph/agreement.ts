@@ -36,16 +36,21 @@ export function agreeWithGraph(
   for (const s of family) {
     for (let i = Math.max(0, s.a); i <= Math.min(n - 1, s.b); i++) { label[i] = s.label; evidence[i] = s.evidence ?? tau; }
   }
+  const plot = label.slice();
   let changed = false;
   for (const e of graph.edges) {
     const reading = edgeReading(graph, e.id);
     if (!reading) continue;
     // The evidence is how closely the traversals retrace one route (the edge's score).
     const d = -Math.log2(Math.max(1e-6, e.score)) * tau;
+    // Run once each way, and both times over cycles, it is a single reversal of a set of
+    // cycles (arm circles turned to circle the other way), which leaves each circle a cycle
+    // (§5.1).
+    const keepCycles = e.spans.length <= 2 && e.spans.every((sp) => mostlyCycle(plot, rowOf(sp.from), rowOf(sp.to)));
     for (const sp of e.spans) {
       for (let i = Math.max(0, rowOf(sp.from)); i <= Math.min(n - 1, rowOf(sp.to)); i++) {
         const l = label[i] ?? null;
-        if (l === null || l.endsWith('cycle')) { label[i] = reading; evidence[i] = d; changed = true; }
+        if (l === null || (!keepCycles && l.endsWith('cycle'))) { label[i] = reading; evidence[i] = d; changed = true; }
       }
     }
   }
@@ -68,4 +73,12 @@ export function agreeWithGraph(
     i = b + 1;
   }
   return out.filter((s) => s.b - s.a + 1 >= minRun);
+}
+
+/** Are most of the rows [a, b] read as a cycle by the plot? */
+function mostlyCycle(label: readonly (MotifLabel | null)[], a: number, b: number): boolean {
+  let c = 0;
+  let k = 0;
+  for (let i = Math.max(0, a); i <= Math.min(label.length - 1, b); i++, k++) if (label[i]?.endsWith('cycle')) c++;
+  return k > 0 && c > 0.5 * k;
 }

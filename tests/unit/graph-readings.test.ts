@@ -37,7 +37,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
   '13_31 ArmCircle 2053': 'the circles change size: their returns spread over more than the tolerance',
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
-  '14_14 ArmCircle 2281': 'the circles change size and tempo (0.75–1.1 s) and turn round half-way: the chain of the cycle\'s returns breaks after one or two',
 };
 
 interface Judged { alone: SegmentResult; inTrial: SegmentResult }

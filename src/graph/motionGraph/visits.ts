@@ -113,8 +113,9 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
       k++;
       const mirrored = c.antiPhase && k % 2 === 1;
       const step = c.antiPhase ? P / 2 : P;
-      const lo = Math.round(t + dir * 0.7 * step);
-      const hi = Math.round(t + dir * 1.3 * step);
+      const spread = c.antiPhase ? 0.3 : 0.5;
+      const lo = Math.round(t + dir * (1 - spread) * step);
+      const hi = Math.round(t + dir * (1 + spread) * step);
       const j0 = Math.max(c.a, Math.min(lo, hi), 0);
       const j1 = Math.min(c.b, Math.max(lo, hi), n - 1);
       if (j1 <= j0) break;
