@@ -35,7 +35,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 ToeTouch1 985': LABEL_NOT_YET['13_31 ToeTouch1 985']!,
   '13_31 Twist 1393': LABEL_NOT_YET['13_31 Twist 1393']!,
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
-  '13_31 ArmCircle 2053': 'the circles change size: their returns spread over more than the tolerance',
   '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
 };
 

@@ -13,6 +13,7 @@ import type { GraphInput, Visit, VisitKind } from './types';
  */
 export function clusterVisits(g: GraphInput, visits: Visit[]): number[][] {
   const clusters = linkVisits(g, visits);
+  joinCycleReturns(visits, clusters, g.mergeFrames);
   dropFragments(visits, clusters);
   foldExcursions(visits, clusters);
   return clusters;
@@ -60,6 +61,28 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
     v.node = best;
   }
   return clusters;
+}
+
+/**
+ * A plain cycle's return is a visit of the state its chain matched it against (§6.2): the chain
+ * followed the state's drift from one return to the next (arm circles growing, or circling the
+ * other way after a pause), so the two are one state whatever the drift has added up to.
+ */
+function joinCycleReturns(visits: Visit[], clusters: number[][], w: number): void {
+  for (const v of visits) {
+    if (v.of === undefined) continue;
+    const of = v.of;
+    let u: Visit | undefined;
+    for (const x of visits) {
+      if (x !== v && of >= x.a - w && of <= x.b + w && (!u || Math.abs(x.t - of) < Math.abs(u.t - of))) u = x;
+    }
+    if (!u || u.node === v.node) continue;
+    const [keep, drop] = u.node < v.node ? [u.node, v.node] : [v.node, u.node];
+    for (const k of clusters[drop]!) visits[k]!.node = keep;
+    clusters[keep]!.push(...clusters[drop]!);
+    clusters[keep]!.sort((x, y) => x - y);
+    clusters[drop] = [];
+  }
 }
 
 /** A reflected return is the visit it reflects seen again (§6.1): its drift is that visit's. */

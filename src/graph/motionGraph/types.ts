@@ -22,6 +22,8 @@ export interface Visit {
   pass?: boolean;
   /** A reflected return (§6.1): the kind of the visit it is the reflection of. */
   reflects?: VisitKind;
+  /** A plain cycle's return (§6.2): the frame of the visit its chain matched it against. */
+  of?: number;
 }
 
 export interface CycleAnchor {

@@ -19,7 +19,8 @@ export function keyStateVisits(g: GraphInput): Visit[] {
   let visits: Visit[] = [];
   const inStill = new Int32Array(n).fill(-1);
   g.still.forEach(([a, b], k) => { for (let i = a; i <= b; i++) inStill[i] = k; });
-  for (const [a, b] of heldDwells(m, g.still, g.mergeFrames, g.clusterDist)) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
+  const dwells = heldDwells(m, g.still, g.mergeFrames, g.clusterDist);
+  for (const [a, b] of dwells) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
   for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1, pass: p.mirrored });
   if (inStill[0]! < 0) visits.push({ t: 0, a: 0, b: 0, kind: 'start', node: -1 });
   if (inStill[n - 1]! < 0) visits.push({ t: n - 1, a: n - 1, b: n - 1, kind: 'end', node: -1 });
@@ -30,7 +31,20 @@ export function keyStateVisits(g: GraphInput): Visit[] {
   // anchor's returns, one period apart, and for anti-phase motion the passes through its
   // mirror in between — followed from one to the next around the expected phase.
   const extra: Visit[] = [];
-  for (const c of g.anchors) for (const j of cycleVisits(m, c, g)) extra.push({ t: j, a: j, b: j, kind: 'return', node: -1 });
+  for (const c of g.anchors) {
+    // A plain cycle that pauses at its anchor's pose (arm circles stopped, then circling the
+    // other way) is followed on from the pause too.
+    const seeds = [c.t];
+    if (!c.antiPhase) {
+      for (const [a, b] of dwells) {
+        const t = (a + b) >> 1;
+        if (t > c.a && t < c.b && m.D[c.t * n + t]! <= g.clusterDist) seeds.push(t);
+      }
+    }
+    for (const t of seeds) {
+      for (const r of cycleVisits(m, c, g, t)) extra.push({ t: r.t, a: r.t, b: r.t, kind: 'return', node: -1, of: c.antiPhase ? undefined : r.of });
+    }
+  }
   // The clip's first and last frames in or near a cycle are arbitrary phases of it.
   const inCycle = (t: number) => g.periodic.some((c) => t >= c.a - c.period && t <= c.b + c.period);
   visits = visits.filter((v) => !((v.kind === 'start' || v.kind === 'end') && inCycle(v.t)));
@@ -101,13 +115,13 @@ function dedupe(visits: Visit[], gap: number): Visit[] {
  * the observed steps (tempo drift). The chain stops where the match fails: the cycle ended
  * (or noise hides a visit; the graph then shows less, not a wrong path).
  */
-function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
+function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput, from0: number): { t: number; of: number }[] {
   const { D, Dstar, n } = m;
   const seed = c.t * n;
-  const out: number[] = [];
+  const out: { t: number; of: number }[] = [];
   for (const dir of [1, -1]) {
     let P = c.period;
-    let t = c.t;
+    let t = from0;
     let k = 0;
     for (;;) {
       k++;
@@ -137,7 +151,7 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
         && best !== j0 && best !== j1;
       // A missed visit ends the chain: stepping over it would join two paths into one.
       if (!ok) break;
-      out.push(best);
+      out.push({ t: best, of: t });
       const observed = Math.abs(best - t) * (c.antiPhase ? 2 : 1);
       P = 0.5 * P + 0.5 * observed;
       t = best;
