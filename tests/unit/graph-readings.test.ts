@@ -29,9 +29,7 @@ const LABEL_NOT_YET: Record<string, string> = {
 
 /** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
 const SHAPE_NOT_YET: Record<string, string> = {
-  '13_30 KneeRaise 805': 'the standing poses between raises differ by 15–18° (two symmetric states), and only one knee top is retraced closely enough to read as a turn: no path is run both ways',
   '13_31 Twist 1': LABEL_NOT_YET['13_31 Twist 1']!,
-  '13_31 KneeRaise 397': 'left, right, right, left: the raises on one side are not mirrored by the next',
   '13_31 ToeTouch1 985': LABEL_NOT_YET['13_31 ToeTouch1 985']!,
   '13_31 Twist 1393': LABEL_NOT_YET['13_31 Twist 1393']!,
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,

@@ -3,7 +3,7 @@
  * following a real subject's drift; fragments at the clip's ends dropped; excursions from a
  * dwelling state folded into loops of it.
  */
-import { DRIFT, RECENT_VISITS, departs, sameSideOff } from './rules';
+import { DRIFT, RECENT_VISITS, departs, sameSideOff, symmetricPartDistance } from './rules';
 import type { GraphInput, Visit, VisitKind } from './types';
 
 /**
@@ -32,6 +32,9 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
   const { m } = g;
   const { D, n } = m;
   const clusters: number[][] = [];
+  // Two passes through symmetry are one X̄ when their symmetric parts are (§4.5); other
+  // visits compare whole poses.
+  const between = (x: Visit, y: Visit) => (x.pass && y.pass ? symmetricPartDistance(m, x.t, y.t) : D[x.t * n + y.t]!);
   for (let k = 0; k < visits.length; k++) {
     const v = visits[k]!;
     let best = -1;
@@ -39,13 +42,13 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
     for (let c = 0; c < clusters.length; c++) {
       const ks = clusters[c]!;
       let worst = 0;
-      for (const u of ks) worst = Math.max(worst, D[v.t * n + visits[u]!.t]!);
+      for (const u of ks) worst = Math.max(worst, between(v, visits[u]!));
       let near = Infinity;
       let nearest = ks[ks.length - 1]!;
       for (const u of ks.slice(-RECENT_VISITS)) {
         // Two turns in a row with a path between them are its two ends, never one state.
         if (u === k - 1 && v.kind === 'turn' && visits[u]!.kind === 'turn' && departs(D, n, visits[u]!, v, DRIFT * g.clusterDist)) continue;
-        const d = D[v.t * n + visits[u]!.t]!;
+        const d = between(v, visits[u]!);
         if (d < near) { near = d; nearest = u; }
       }
       const w = visits[nearest]!;

@@ -48,6 +48,18 @@ export function sameSideOff(m: Matrices, u: number, v: number, tol: number, symD
   return Dstar[u * n + u]! > symDist && Dstar[v * n + v]! > symDist && D[u * n + v]! <= 0.5 * Dstar[u * n + v]!;
 }
 
+/**
+ * How far apart two poses' symmetric parts are, as a distance: with Ψ = S + A (WΨ = S − A,
+ * docs/conventions.md §3), D = |Ψu − Ψv|²/2 and D* = |Ψu − WΨv|²/2, so |Su − Sv|²/2 is
+ * (D + D* − (D*_uu + D*_vv)/2)/2. A real pass through symmetry keeps an asymmetry that depends on
+ * which way the path crosses (§4.2); what makes two passes one symmetric state X̄ is the pose
+ * they are the asymmetric versions of, their symmetric part.
+ */
+export function symmetricPartDistance(m: Matrices, u: number, v: number): number {
+  const { D, Dstar, n } = m;
+  return Math.max(0, (D[u * n + v]! + Dstar[u * n + v]! - 0.5 * (Dstar[u * n + u]! + Dstar[v * n + v]!)) / 2);
+}
+
 /** Has the path left u's state between u and v (so v is a return, not the same dwell)? */
 export function departs(D: Float32Array, n: number, u: Visit, v: Visit, tol: number): boolean {
   const row = u.t * n;
