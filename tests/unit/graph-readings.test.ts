@@ -33,7 +33,7 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 ToeTouch1 985': LABEL_NOT_YET['13_31 ToeTouch1 985']!,
   '13_31 Twist 1393': LABEL_NOT_YET['13_31 Twist 1393']!,
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
-  '14_20 ToeTouch2 2617': 'the touches (and the passes between them) differ by 20° from one to the next',
+  '14_20 ToeTouch2 2617': 'the touches on one side are 22° apart (2917, 3311), the passes between them differ by 12–29° in their symmetric parts, and the pass at 3382 is not read',
 };
 
 interface Judged { alone: SegmentResult; inTrial: SegmentResult }
