@@ -3,7 +3,7 @@
  * following a real subject's drift; fragments at the clip's ends dropped; excursions from a
  * dwelling state folded into loops of it.
  */
-import { DRIFT, RECENT_VISITS, departs, sameSideOff, symmetricPartDistance } from './rules';
+import { DRIFT, RECENT_VISITS, departs, onOneSide, symmetricPartDistance } from './rules';
 import type { GraphInput, Visit, VisitKind } from './types';
 
 /**
@@ -53,7 +53,7 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
       }
       const w = visits[nearest]!;
       const first = visits[ks[0]!]!;
-      const alike = v.pass || w.pass ? v.pass === w.pass : sameSideOff(m, v.t, w.t, g.clusterDist, g.symDist) && sameSideOff(m, v.t, first.t, g.clusterDist, g.symDist);
+      const alike = v.pass || w.pass ? v.pass === w.pass : onOneSide(m, v.t, w.t, g.clusterDist, g.symDist) && onOneSide(m, v.t, first.t, g.clusterDist, g.symDist);
       const kind = kindOf(v);
       const drift = (kind === 'turn' || kind === 'still') && ks.every((u) => kindOf(visits[u]!) === kind) && alike && worst <= 4 * g.clusterDist;
       const joins = worst <= g.clusterDist || (drift && near <= DRIFT * g.clusterDist);

@@ -42,7 +42,7 @@ export function sameSide(m: Matrices, u: number, v: number, tol: number): boolea
  * other's mirror (D ≤ ½ D*) — a knee that comes up higher each time moves away from the axis,
  * yet stays on its side.
  */
-export function sameSideOff(m: Matrices, u: number, v: number, tol: number, symDist: number): boolean {
+export function onOneSide(m: Matrices, u: number, v: number, tol: number, symDist: number): boolean {
   if (sameSide(m, u, v, tol)) return true;
   const { D, Dstar, n } = m;
   return Dstar[u * n + u]! > symDist && Dstar[v * n + v]! > symDist && D[u * n + v]! <= 0.5 * Dstar[u * n + v]!;

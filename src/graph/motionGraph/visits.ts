@@ -109,19 +109,21 @@ function dedupe(visits: Visit[], gap: number): Visit[] {
 }
 
 /**
- * Visits of a cycle's anchor state and (anti-phase) of its mirror, both ways from the anchor
- * through the run: each next visit is the best match within ±30 % of the expected step (a
- * period, or half of one when the mirror comes in between), and the period estimate follows
- * the observed steps (tempo drift). The chain stops where the match fails: the cycle ended
- * (or noise hides a visit; the graph then shows less, not a wrong path).
+ * Visits of a cycle's anchor state and (anti-phase) of its mirror, both ways from `start` (the
+ * anchor, or a pause at its pose) through the run: each next visit is the best match within
+ * ±30 % of the expected step for anti-phase motion (half a period, the mirror coming in
+ * between), ±50 % of a period for a plain cycle (its tempo may change within a set: §6.2), and
+ * the period estimate follows the observed steps (tempo drift). Each visit comes with the frame
+ * it was matched against. The chain stops where the match fails: the cycle ended (or noise
+ * hides a visit; the graph then shows less, not a wrong path).
  */
-function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput, from0: number): { t: number; of: number }[] {
+function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput, start: number): { t: number; of: number }[] {
   const { D, Dstar, n } = m;
   const seed = c.t * n;
   const out: { t: number; of: number }[] = [];
   for (const dir of [1, -1]) {
     let P = c.period;
-    let t = from0;
+    let t = start;
     let k = 0;
     for (;;) {
       k++;
