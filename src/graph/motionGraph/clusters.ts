@@ -3,8 +3,8 @@
  * following a real subject's drift; fragments at the clip's ends dropped; excursions from a
  * dwelling state folded into loops of it.
  */
-import { DRIFT, RECENT_VISITS, departs, sameSide } from './rules';
-import type { GraphInput, Visit } from './types';
+import { DRIFT, RECENT_VISITS, departs, onOneSide, symmetricPartDistance } from './rules';
+import type { GraphInput, Visit, VisitKind } from './types';
 
 /**
  * The clusters of visits (indices into `visits`; an emptied cluster is no state), each visit's
@@ -13,6 +13,7 @@ import type { GraphInput, Visit } from './types';
  */
 export function clusterVisits(g: GraphInput, visits: Visit[]): number[][] {
   const clusters = linkVisits(g, visits);
+  joinCycleReturns(visits, clusters, g.mergeFrames);
   dropFragments(visits, clusters);
   foldExcursions(visits, clusters);
   return clusters;
@@ -31,6 +32,9 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
   const { m } = g;
   const { D, n } = m;
   const clusters: number[][] = [];
+  // Two passes through symmetry are one X̄ when their symmetric parts are (§4.5); other
+  // visits compare whole poses.
+  const between = (x: Visit, y: Visit) => (x.pass && y.pass ? symmetricPartDistance(m, x.t, y.t) : D[x.t * n + y.t]!);
   for (let k = 0; k < visits.length; k++) {
     const v = visits[k]!;
     let best = -1;
@@ -38,19 +42,20 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
     for (let c = 0; c < clusters.length; c++) {
       const ks = clusters[c]!;
       let worst = 0;
-      for (const u of ks) worst = Math.max(worst, D[v.t * n + visits[u]!.t]!);
+      for (const u of ks) worst = Math.max(worst, between(v, visits[u]!));
       let near = Infinity;
       let nearest = ks[ks.length - 1]!;
       for (const u of ks.slice(-RECENT_VISITS)) {
         // Two turns in a row with a path between them are its two ends, never one state.
         if (u === k - 1 && v.kind === 'turn' && visits[u]!.kind === 'turn' && departs(D, n, visits[u]!, v, DRIFT * g.clusterDist)) continue;
-        const d = D[v.t * n + visits[u]!.t]!;
+        const d = between(v, visits[u]!);
         if (d < near) { near = d; nearest = u; }
       }
       const w = visits[nearest]!;
       const first = visits[ks[0]!]!;
-      const alike = v.pass || w.pass ? v.pass === w.pass : sameSide(m, v.t, w.t, g.clusterDist) && sameSide(m, v.t, first.t, g.clusterDist);
-      const drift = (v.kind === 'turn' || v.kind === 'still') && ks.every((u) => visits[u]!.kind === v.kind) && alike && worst <= 4 * g.clusterDist;
+      const alike = v.pass || w.pass ? v.pass === w.pass : onOneSide(m, v.t, w.t, g.clusterDist, g.symDist) && onOneSide(m, v.t, first.t, g.clusterDist, g.symDist);
+      const kind = kindOf(v);
+      const drift = (kind === 'turn' || kind === 'still') && ks.every((u) => kindOf(visits[u]!) === kind) && alike && worst <= 4 * g.clusterDist;
       const joins = worst <= g.clusterDist || (drift && near <= DRIFT * g.clusterDist);
       if (joins && near < bestD) { bestD = near; best = c; }
     }
@@ -59,6 +64,33 @@ function linkVisits(g: GraphInput, visits: Visit[]): number[][] {
     v.node = best;
   }
   return clusters;
+}
+
+/**
+ * A plain cycle's return is a visit of the state its chain matched it against (§6.2): the chain
+ * followed the state's drift from one return to the next (arm circles growing, or circling the
+ * other way after a pause), so the two are one state whatever the drift has added up to.
+ */
+function joinCycleReturns(visits: Visit[], clusters: number[][], w: number): void {
+  for (const v of visits) {
+    if (v.of === undefined) continue;
+    const of = v.of;
+    let u: Visit | undefined;
+    for (const x of visits) {
+      if (x !== v && of >= x.a - w && of <= x.b + w && (!u || Math.abs(x.t - of) < Math.abs(u.t - of))) u = x;
+    }
+    if (!u || u.node === v.node) continue;
+    const [keep, drop] = u.node < v.node ? [u.node, v.node] : [v.node, u.node];
+    for (const k of clusters[drop]!) visits[k]!.node = keep;
+    clusters[keep]!.push(...clusters[drop]!);
+    clusters[keep]!.sort((x, y) => x - y);
+    clusters[drop] = [];
+  }
+}
+
+/** A reflected return is the visit it reflects seen again (§6.1): its drift is that visit's. */
+function kindOf(v: Visit): VisitKind {
+  return v.reflects ?? v.kind;
 }
 
 /**

@@ -19,7 +19,8 @@ export function keyStateVisits(g: GraphInput): Visit[] {
   let visits: Visit[] = [];
   const inStill = new Int32Array(n).fill(-1);
   g.still.forEach(([a, b], k) => { for (let i = a; i <= b; i++) inStill[i] = k; });
-  for (const [a, b] of heldDwells(m, g.still, g.mergeFrames, g.clusterDist)) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
+  const dwells = heldDwells(m, g.still, g.mergeFrames, g.clusterDist);
+  for (const [a, b] of dwells) visits.push({ t: (a + b) >> 1, a, b, kind: 'still', node: -1 });
   for (const p of g.turning) if (inStill[p.t]! < 0) visits.push({ t: p.t, a: p.t, b: p.t, kind: 'turn', node: -1, pass: p.mirrored });
   if (inStill[0]! < 0) visits.push({ t: 0, a: 0, b: 0, kind: 'start', node: -1 });
   if (inStill[n - 1]! < 0) visits.push({ t: n - 1, a: n - 1, b: n - 1, kind: 'end', node: -1 });
@@ -30,7 +31,20 @@ export function keyStateVisits(g: GraphInput): Visit[] {
   // anchor's returns, one period apart, and for anti-phase motion the passes through its
   // mirror in between — followed from one to the next around the expected phase.
   const extra: Visit[] = [];
-  for (const c of g.anchors) for (const j of cycleVisits(m, c, g)) extra.push({ t: j, a: j, b: j, kind: 'return', node: -1 });
+  for (const c of g.anchors) {
+    // A plain cycle that pauses at its anchor's pose (arm circles stopped, then circling the
+    // other way) is followed on from the pause too.
+    const seeds = [c.t];
+    if (!c.antiPhase) {
+      for (const [a, b] of dwells) {
+        const t = (a + b) >> 1;
+        if (t > c.a && t < c.b && m.D[c.t * n + t]! <= g.clusterDist) seeds.push(t);
+      }
+    }
+    for (const t of seeds) {
+      for (const r of cycleVisits(m, c, g, t)) extra.push({ t: r.t, a: r.t, b: r.t, kind: 'return', node: -1, of: c.antiPhase ? undefined : r.of });
+    }
+  }
   // The clip's first and last frames in or near a cycle are arbitrary phases of it.
   const inCycle = (t: number) => g.periodic.some((c) => t >= c.a - c.period && t <= c.b + c.period);
   visits = visits.filter((v) => !((v.kind === 'start' || v.kind === 'end') && inCycle(v.t)));
@@ -77,7 +91,7 @@ function reflectedReturns(m: Matrices, visits: Visit[], g: GraphInput): Visit[] 
       }
       if (best < 0) continue;
       const ok = p.mirrored ? mirrorLike(bestV, D[u.t * n + best]!, g.proximity) : bestV <= g.clusterDist;
-      if (ok) out.push({ t: best, a: best, b: best, kind: 'return', node: -1 });
+      if (ok) out.push({ t: best, a: best, b: best, kind: 'return', node: -1, pass: u.pass, reflects: u.kind });
     }
   }
   return out;
@@ -95,26 +109,29 @@ function dedupe(visits: Visit[], gap: number): Visit[] {
 }
 
 /**
- * Visits of a cycle's anchor state and (anti-phase) of its mirror, both ways from the anchor
- * through the run: each next visit is the best match within ±30 % of the expected step (a
- * period, or half of one when the mirror comes in between), and the period estimate follows
- * the observed steps (tempo drift). The chain stops where the match fails: the cycle ended
- * (or noise hides a visit; the graph then shows less, not a wrong path).
+ * Visits of a cycle's anchor state and (anti-phase) of its mirror, both ways from `start` (the
+ * anchor, or a pause at its pose) through the run: each next visit is the best match within
+ * ±30 % of the expected step for anti-phase motion (half a period, the mirror coming in
+ * between), ±50 % of a period for a plain cycle (its tempo may change within a set: §6.2), and
+ * the period estimate follows the observed steps (tempo drift). Each visit comes with the frame
+ * it was matched against. The chain stops where the match fails: the cycle ended (or noise
+ * hides a visit; the graph then shows less, not a wrong path).
  */
-function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
+function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput, start: number): { t: number; of: number }[] {
   const { D, Dstar, n } = m;
   const seed = c.t * n;
-  const out: number[] = [];
+  const out: { t: number; of: number }[] = [];
   for (const dir of [1, -1]) {
     let P = c.period;
-    let t = c.t;
+    let t = start;
     let k = 0;
     for (;;) {
       k++;
       const mirrored = c.antiPhase && k % 2 === 1;
       const step = c.antiPhase ? P / 2 : P;
-      const lo = Math.round(t + dir * 0.7 * step);
-      const hi = Math.round(t + dir * 1.3 * step);
+      const spread = c.antiPhase ? 0.3 : 0.5;
+      const lo = Math.round(t + dir * (1 - spread) * step);
+      const hi = Math.round(t + dir * (1 + spread) * step);
       const j0 = Math.max(c.a, Math.min(lo, hi), 0);
       const j1 = Math.min(c.b, Math.max(lo, hi), n - 1);
       if (j1 <= j0) break;
@@ -136,7 +153,7 @@ function cycleVisits(m: Matrices, c: CycleAnchor, g: GraphInput): number[] {
         && best !== j0 && best !== j1;
       // A missed visit ends the chain: stepping over it would join two paths into one.
       if (!ok) break;
-      out.push(best);
+      out.push({ t: best, of: t });
       const observed = Math.abs(best - t) * (c.antiPhase ? 2 : 1);
       P = 0.5 * P + 0.5 * observed;
       t = best;
