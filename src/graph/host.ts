@@ -1,7 +1,7 @@
 /**
  * The graph worker's side (workers/graph.worker.ts; a test's in-thread port fits too). A clip's
  * session sends the upper triangle of D and D* in bands of rows; the host mirrors them into full
- * n×n matrices (both are symmetric: docs/conventions.md, "Distances and similarities") and keeps
+ * n×n matrices (both are symmetric: docs/conventions.md §4.1) and keeps
  * them, so new thresholds re-run only the analysis. Matrices already whole (a camera
  * recording's) are analysed as they come, without touching the session.
  */

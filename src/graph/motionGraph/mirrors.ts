@@ -5,7 +5,7 @@
  */
 import { MIRROR_PATH } from './rules';
 import { pathDistance, reverse } from './pathDistance';
-import { mirrorState } from './paths';
+import { mirrorOfState } from './paths';
 import type { Edge, GraphInput, States } from './types';
 
 /** The edges' mirrors and symmetry. */
@@ -72,8 +72,8 @@ function pairByStates(g: GraphInput, edges: Edge[], states: States, edgeMirror: 
   for (let x = 0; x < edges.length; x++) {
     if (edgeMirror[x]! >= 0 || edgeSym[x]) continue;
     const e = edges[x]!;
-    const mf = mirrorState(states, e.from);
-    const mt = mirrorState(states, e.to);
+    const mf = mirrorOfState(states, e.from);
+    const mt = mirrorOfState(states, e.to);
     if (mf < 0 || mt < 0) continue;
     let best = -1;
     let bestD = Infinity;

@@ -35,7 +35,7 @@ export function pathsBetweenVisits(g: GraphInput, visits: Visit[]): PathSpan[] {
 }
 
 /** A state's mirror: itself when symmetric, its partner or −1 otherwise. */
-export function mirrorState(states: States, k: number): number {
+export function mirrorOfState(states: States, k: number): number {
   return states.symmetric[k] ? k : states.mirror[k]!;
 }
 
@@ -69,7 +69,7 @@ export function edgesOfPaths(g: GraphInput, paths: PathSpan[], states: States): 
         const d = pathDistance(D, n, refFwd, reverse(p.samples));
         // Walking's A* → A is the mirror of A → A*, and can look like its reverse too: the
         // better explanation wins.
-        const mirrorable = mirrorState(states, e.from) === p.from && mirrorState(states, e.to) === p.to;
+        const mirrorable = mirrorOfState(states, e.from) === p.from && mirrorOfState(states, e.to) === p.to;
         const dm = mirrorable ? pathDistance(Dstar, n, refFwd, p.samples) : Infinity;
         if ((turns[p.from]! || turns[p.to]!) && d <= pathTol && d < bestD && d < dm) { bestD = d; best = e; bestBackward = true; }
       }
