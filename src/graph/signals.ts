@@ -100,6 +100,17 @@ const PASS_OFF_AXIS = 4;
  */
 const FLOOR_VETO = 0.5;
 const DEEP_FLOOR_VETO = 0.25;
+/**
+ * A retraced line that starts away from the identity lobe must be longer than this times the
+ * gap before it: a few retracing steps far out are the anti-diagonal crossing a parallel ridge
+ * (a path repeated, not reversed). A mirrored line from a symmetric pass (a white patch on the
+ * axis, D*_tt ≤ d(θ_s)) need only outlast its gap: its steps are counted only where they are
+ * cyan, and the anti-phase relation crossing the anti-diagonal is the floor veto's to reject.
+ * The real pass leaves the axis with D* rising with the departure before the mirrored line
+ * starts (docs/motion-graphs.md §4.11): 14_20's toe touches, 9 failing steps then 14 cyan ones.
+ */
+const LINE_OVER_GAP = 2.5;
+const MIRRORED_LINE_OVER_GAP = 1;
 
 interface Retrace {
   /** Retracing steps, the last one, and the mean of M over them. */
@@ -191,7 +202,7 @@ function retraceFrom(
   }
   // A pass within half θ_s of symmetric is symmetric enough for both relations to hold.
   if (floor > 0.25 * o.symDist && (seenMin < DEEP_FLOOR_VETO * floor || (!deep && minToPeak < FLOOR_VETO * floor))) return NO_RETRACE;
-  if (count <= 2.5 * gap) return NO_RETRACE;
+  if (count <= (red && floor <= o.symDist ? MIRRORED_LINE_OVER_GAP : LINE_OVER_GAP) * gap) return NO_RETRACE;
   // A line stands out only where its surroundings are dark: the path must leave the proximity
   // of the turning pose (small arm circles, all within θ½ of each other, show no reversal).
   // (A pass is judged by its depth instead.)

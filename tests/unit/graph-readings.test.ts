@@ -33,7 +33,6 @@ const SHAPE_NOT_YET: Record<string, string> = {
   '13_31 ToeTouch1 985': LABEL_NOT_YET['13_31 ToeTouch1 985']!,
   '13_31 Twist 1393': LABEL_NOT_YET['13_31 Twist 1393']!,
   '13_31 Jog 1609': LABEL_NOT_YET['13_31 Jog 1609']!,
-  '14_20 ToeTouch2 2617': 'the touches on one side are 22° apart (2917, 3311), the passes between them differ by 12–29° in their symmetric parts, and across the pass at 3382 D* rises with the departure (8° to 21° in 0.35 s): no mirrored line',
 };
 
 interface Judged { alone: SegmentResult; inTrial: SegmentResult }
