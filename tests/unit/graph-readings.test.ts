@@ -21,9 +21,9 @@ const key = (s: ReadingSegment) => `${s.trial} ${s.segment} ${s.from}`;
 
 /** The label is not the thesis's on these (alone or in the trial), and why. */
 const LABEL_NOT_YET: Record<string, string> = {
-  '13_31 Twist 1': 'one slow twist each way, each coming back another way than it went (anti-diagonal at the turn 0.56 of the departure, a reversal needs 0.3), and D* across the pass rising faster than the path departs: no red and no cyan line',
+  '13_31 Twist 1': 'one slow twist each way, each coming back another way than it went (anti-diagonal at the turn 0.56 of the departure, a reversal needs 0.3); after the pass (frame 193, 14°) the subject lingers near front for 0.45 s (departing 10° while the way in departs 21°), so the mirror of the way in from A lies 32–79 rows past the pass against 12–51 before it: a cyan line only from 0.7 s out, whose extension meets the axis near frame 209, not at the pass',
   '13_31 ToeTouch1 985': 'the two touches mirror each other (D* 17°) but the ways down and up do not: D* across the standing pose rises with the departure, no mirrored line from the axis',
-  '13_31 Twist 1393': 'a 1.8 s fragment of the twist, passes 11–12° off symmetric but no mirrored line',
+  '13_31 Twist 1393': 'a 1.8 s fragment: one turn at A (frame 1497, 45° off symmetric), the pass at 1563 (11°), and the other side reached only to 29° when the jog starts; the mirror of the way down from A is found only in the last 0.1 s (1601–1605, D* 17–18.5°): no mirrored line',
   '13_31 Jog 1609': 'the knee lifts are not retraced (anti-diagonal 1.3 times the departure and more) and the passes are shallow: walking in place reads the same; the subject slows to standing over the last 100 frames',
 };
 
