@@ -22,9 +22,9 @@ const key = (s: ReadingSegment) => `${s.trial} ${s.segment} ${s.from}`;
 /** The label is not the thesis's on these (alone or in the trial), and why. */
 const LABEL_NOT_YET: Record<string, string> = {
   '13_31 Twist 1': 'one slow twist each way, each coming back another way than it went (anti-diagonal at the turn 0.56 of the departure, a reversal needs 0.3); after the pass (frame 193, 14°) the subject lingers near front for 0.45 s (departing 10° while the way in departs 21°), so the mirror of the way in from A lies 32–79 rows past the pass against 12–51 before it: a cyan line only from 0.7 s out, whose extension meets the axis near frame 209, not at the pass',
-  '13_31 ToeTouch1 985': 'the two touches mirror each other (D* 17°) but the ways down and up do not: D* across the standing pose rises with the departure, no mirrored line from the axis',
+  '13_31 ToeTouch1 985': 'the touch poses are no mirror pair (D* 40° between 1057 and 1285); the way up from the first touch mirrors the way up from the second in the same time direction (a parallel cyan line, 1102–1153 against 1330–1381, D* 12–16°: reflected path repetition, not reversed); the reversed mirror holds only 70–85 frames either side of 1165, and across the standing pose (1189, 18° off symmetric) D* rises with the departure (to 39°): no mirrored line from the axis',
   '13_31 Twist 1393': 'a 1.8 s fragment: one turn at A (frame 1497, 45° off symmetric), the pass at 1563 (11°), and the other side reached only to 29° when the jog starts; the mirror of the way down from A is found only in the last 0.1 s (1601–1605, D* 17–18.5°): no mirrored line',
-  '13_31 Jog 1609': 'the knee lifts are not retraced (anti-diagonal 1.3 times the departure and more) and the passes are shallow: walking in place reads the same; the subject slows to standing over the last 100 frames',
+  '13_31 Jog 1609': 'the knee lifts are not retraced (anti-diagonal 1.3 times the departure and more), and its three passes are a walker\'s: 13–15° off symmetric, D across them at most 20–24°, D* along them 11–16° (05_01\'s walk: 13.6–13.9°, 22–24°, 10–11°), no turn at A or A*; the subject slows to standing over the last 100 frames',
 };
 
 /** The graph lacks the thesis's shape on these (alone, and in the trial unless noted), and why. */
