@@ -127,9 +127,10 @@ const NO_RETRACE: Retrace = { count: 0, last: 0, error: 0, deep: false };
  * when half = 1). A step retraces when M(pair) − floor ≤ valley · (how far the path has left
  * Ψ_t), once it has left by leaveMin. Retracing must run on from the identity lobe: a real turn
  * is rounded (a hop, a loop of the hands), so the line may start a little away from the axis
- * (a gap of at most twice the lobe's reach, and a line more than 2.5 times as long as the gap: a
+ * (a gap of at most twice the lobe's reach, and a line more than LINE_OVER_GAP times the gap: a
  * few retracing steps far out are the anti-diagonal crossing a parallel ridge, a path repeated
- * and not reversed); once started, more than maxMisses failing steps in a row end it.
+ * and not reversed; from a symmetric pass, MIRRORED_LINE_OVER_GAP); once started, more than
+ * maxMisses failing steps in a row end it.
  *
  * `red` (mirrored reversals): where Z is light too the step is white — an ordinary reversal's,
  * or a symmetric path's — and not counted; a counted step must be clearly cyan (the mirror at
