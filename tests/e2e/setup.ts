@@ -6,11 +6,12 @@
  * PP_E2E_NO_BUILD=1 serves the existing dist/ instead (for quick reruns after `npm run build`).
  */
 import { execFileSync, spawn } from 'node:child_process';
-import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { setPriority, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { TestProject } from 'vitest/node';
 import { PROJECT_ROOT } from '../dataDir';
+import { WRITER_PID } from './fixtureClips';
 import { serveStatic } from './server';
 
 declare module 'vitest' {
@@ -32,6 +33,8 @@ export default async function setup(project: TestProject): Promise<() => Promise
   // At the lowest priority: it has until its tests start, and the tests before them play video
   // in real time.
   if (clipWriter.pid !== undefined) {
+    // So that a test that finds it starved can stop it and write its clips itself.
+    writeFileSync(join(fixtureClips, WRITER_PID), String(clipWriter.pid));
     try { setPriority(clipWriter.pid, 19); } catch { /* not allowed here: it runs at normal priority */ }
   }
   project.provide('fixtureClips', fixtureClips);
