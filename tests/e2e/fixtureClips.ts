@@ -113,7 +113,12 @@ function writeFolder(root: string, name: FixtureName): void {
 // Only as the setup's process (the tests import the sizes above from here too).
 const root = process.env.PP_FIXTURE_CLIPS_DIR;
 if (root) {
-  // The gestures test runs before the long one: its clips first.
-  writeFolder(root, 'gestures');
-  writeFolder(root, 'long');
+  // The gestures test runs before the long one: its clips first. A folder removed under it (the
+  // run ended first) is no error of the tests'.
+  try {
+    writeFolder(root, 'gestures');
+    writeFolder(root, 'long');
+  } catch (e) {
+    if (existsSync(root)) throw e;
+  }
 }

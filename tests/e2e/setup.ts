@@ -27,7 +27,9 @@ export default async function setup(project: TestProject): Promise<() => Promise
   // The clips of the gestures and long tests are rendered in their own process while the site
   // builds (tests/e2e/fixtureClips.ts).
   const fixtureClips = mkdtempSync(join(tmpdir(), 'pp-clips-'));
-  const clipWriter = spawn(process.execPath, [join(PROJECT_ROOT, 'node_modules', 'tsx', 'dist', 'cli.mjs'), join(PROJECT_ROOT, 'tests', 'e2e', 'fixtureClips.ts')], {
+  // One process (node with tsx's loader, not tsx's CLI, which runs the script in a child): its
+  // pid is the writer's, for a test that must stop it.
+  const clipWriter = spawn(process.execPath, ['--import', 'tsx', join(PROJECT_ROOT, 'tests', 'e2e', 'fixtureClips.ts')], {
     cwd: PROJECT_ROOT, stdio: ['ignore', 'ignore', 'inherit'], env: { ...process.env, PP_FIXTURE_CLIPS_DIR: fixtureClips },
   });
   // At the lowest priority: it has until its tests start, and the tests before them play video

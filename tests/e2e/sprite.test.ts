@@ -1,6 +1,8 @@
 /**
  * "Drive a sprite" in the camera panel, end to end: Chromium's fake webcam plays the synthetic
- * performer swaying sideways and walking toward and away from the camera while raising both
+ * performer (at 15 frames a second, which a loaded machine keeps up with: the graph of a
+ * recording with many frames dropped is too thin to steer in depth) swaying sideways and
+ * walking toward and away from the camera while raising both
  * arms; after a recording and its motion graph, the body images are walked toward a target
  * typed into the form, then toward one clicked on the stage off the x axis (farther from the
  * camera). Ground truth: the targets themselves — where the sprite stands on the floor
@@ -17,7 +19,7 @@ import type { Performance } from '../../src/camera/figure';
 import { ARTIFACTS, closeSession, openBrowser, type Session } from './browser';
 import { takeCleanBackground, writeFakeWebcam } from './fakeWebcam';
 
-const PERF: Performance = { width: 640, height: 480, fps: 30, emptyFrames: 45, symmetricFrames: 240, oneArmFrames: 0, depth: 0.08 };
+const PERF: Performance = { width: 640, height: 480, fps: 15, emptyFrames: 45, symmetricFrames: 240, oneArmFrames: 0, depth: 0.08 };
 const REACH = PERF.width / 24;
 /** Frames recorded: most of one loop of the clip. */
 const RECORDED = 200;
@@ -60,8 +62,12 @@ it('walks the recording’s body images to a typed target and to a clicked one',
   // No sprite before a motion graph has been read.
   expect(await page.isVisible('[data-testid="sprite-panel"]')).toBe(false);
   await page.click('[data-testid="camera-graph"]');
-  await page.waitForFunction(() => /^Ready: \d+ paths/.test(document.querySelector('[data-testid="sprite-status"]')?.textContent ?? ''), undefined, { timeout: 60_000, polling: 100 });
-  console.log(`[sprite e2e] ${await page.textContent('[data-testid="sprite-status"]')}`);
+  // The graph is read in the graph worker, then the sprite's paths are built: either ends in a
+  // status (generous: the machine may be loaded), shown whole if it is not the ready one.
+  await page.waitForFunction(() => /^(Ready: \d+ paths|The sprite cannot be driven)/.test(document.querySelector('[data-testid="sprite-status"]')?.textContent ?? ''), undefined, { timeout: 180_000, polling: 100 });
+  const ready = (await page.textContent('[data-testid="sprite-status"]')) ?? '';
+  console.log(`[sprite e2e] ${ready} (recorded ${(await page.getAttribute('[data-testid="camera-panel"]', 'data-frames'))} frames, ${(await page.getAttribute('[data-testid="camera-panel"]', 'data-dropped'))} dropped)`);
+  expect(ready).toMatch(/^Ready: \d+ paths/);
   // The performer walks in depth: the sprite can be steered on the whole floor.
   expect((await sprite(page)).depth).toBe('true');
   expect(await page.textContent('[data-testid="sprite-status"]')).not.toMatch(/only move along x/);
