@@ -27,7 +27,7 @@ let mirroredFrames = 0;
 // The clips are rendered by the e2e setup's own process while the site builds (tests/e2e/fixtureClips.ts).
 beforeAll(async () => {
   const dir = join(inject('fixtureClips'), 'gestures');
-  const done = await fixtureClipsReady(inject('fixtureClips'), 'gestures', 120_000);
+  const done = await fixtureClipsReady(inject('fixtureClips'), 'gestures', 30_000);
   console.log(`[gestures e2e] clips rendered in ${done.ms} ms ${done.writtenHere ? 'by the test (the setup\'s process was starved)' : 'in the setup\'s process'} (the test waited ${done.waited} ms)`);
   clips = { hello: join(dir, 'hello.y4m'), empty: join(dir, 'empty.y4m'), two: join(dir, 'two.y4m'), mirrored: join(dir, 'mirrored.y4m') };
   mirroredFrames = done.mirroredFrames!;

@@ -28,7 +28,7 @@ const dir = join(inject('fixtureClips'), 'long');
 const files = { asf: join(dir, 'long.asf'), amc: join(dir, 'long_01.amc') };
 
 beforeAll(async () => {
-  const done = await fixtureClipsReady(inject('fixtureClips'), 'long', 120_000);
+  const done = await fixtureClipsReady(inject('fixtureClips'), 'long', 30_000);
   console.log(`[measure] synthesising ${FRAMES} frames of walking (${(statSync(files.amc).size / 1e6).toFixed(0)} MB AMC): ${done.ms} ms, ${done.writtenHere ? 'by the test (the e2e setup\'s process was starved)' : 'in the e2e setup\'s own process'} (the test waited ${done.waited} ms for it)`);
   s = await openDemoPage(site.isolated, { width: 1280, height: 720 });
 }, 900_000);
